@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.22)
+project(s4c VERSION 0.1.0 LANGUAGES CXX)
+
+# Sensorless four-channel bilateral teleoperation testbed. Libraries, one per folder:
+#   s4c::controller  (Eigen, urdfdom; no MuJoCo, no I/O in the real-time step)
+#   s4c::sim         (MuJoCo scene, simulated arms, lockstep world, OSMesa renderer)
+#   s4c::hw          (hardware side; the libbarrett backend behind S4C_WITH_LIBBARRETT)
+#   s4c::scenarios   (YAML configuration, scenario runners, the s4c command line)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(S4C_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(S4C_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(S4C_WITH_LIBBARRETT "Build the libbarrett hardware backend (needs libbarrett)" OFF)
+set(S4C_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+add_library(s4c_warnings INTERFACE)
+target_compile_options(s4c_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual)
+if(S4C_SANITIZE)
+  add_compile_options(-fsanitize=${S4C_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${S4C_SANITIZE})
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(console_bridge REQUIRED)
+# Debian's mujoco::mujoco target names /usr/include/libqhull_r, which only libqhull-dev
+# creates; link the library directly instead of dragging that package in.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_library(s4c_mujoco INTERFACE)
+target_include_directories(s4c_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(s4c_mujoco INTERFACE ${MUJOCO_LIBRARY})
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Where the model files live, so that built programs find them from any working directory.
+set(S4C_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
+
+add_subdirectory(controller)
+add_subdirectory(sim)
+add_subdirectory(hw)
+add_subdirectory(scenarios)
+
+if(S4C_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(S4C_BUILD_BENCHMARKS)
+  add_subdirectory(scripts/bench)
+endif()

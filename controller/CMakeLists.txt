@@ -1,0 +1,14 @@
+add_library(s4c_controller
+  common.cc
+  model/robot_model.cc
+  model/dynamics.cc
+  estimation/filters.cc
+  teleop/joint_pid.cc
+  teleop/joint_hold.cc
+)
+add_library(s4c::controller ALIAS s4c_controller)
+target_include_directories(s4c_controller PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(s4c_controller
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${urdfdom_LIBRARIES} console_bridge::console_bridge s4c_warnings)
+target_include_directories(s4c_controller PRIVATE ${urdfdom_INCLUDE_DIRS})

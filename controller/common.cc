@@ -1,0 +1,23 @@
+#include "controller/common.h"
+
+namespace s4c {
+
+const char* ToString(Status s) noexcept {
+  switch (s) {
+    case Status::kOk:
+      return "ok";
+    case Status::kBadSize:
+      return "bad size";
+    case Status::kNotFinite:
+      return "not finite";
+    case Status::kLimit:
+      return "limit";
+    case Status::kLinkLost:
+      return "link lost";
+    case Status::kFault:
+      return "fault";
+  }
+  return "unknown";
+}
+
+}  // namespace s4c

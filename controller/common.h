@@ -1,0 +1,62 @@
+#pragma once
+// Types shared by every part of s4c: fixed-capacity joint vectors, the real-time Status, and the
+// configure-time error hierarchy.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace s4c {
+
+/// Largest number of controlled joints a model may have. Fixed-capacity vectors of this size
+/// live on the stack, so copying an ArmState or a message never touches the heap.
+inline constexpr int kMaxDof = 12;
+
+/// Joint-space vector (q, dq, ddq, tau), size = dof at run time, capacity kMaxDof.
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
+/// Joint-space square matrix (mass matrix), dof x dof.
+using JointMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
+/// Geometric Jacobian of a point: rows 0-2 linear velocity, rows 3-5 angular velocity; 6 x dof.
+using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxDof>;
+
+/// Outcome of a real-time call. Real-time code never throws; it returns one of these.
+enum class Status : std::uint8_t {
+  kOk = 0,
+  kBadSize,          ///< an input vector has the wrong size for the model
+  kNotFinite,        ///< an input or an output is NaN or infinite
+  kLimit,            ///< a joint, velocity or torque limit was hit (the step still produced output)
+  kLinkLost,         ///< the other side of a bilateral link has been silent too long
+  kFault,            ///< the backend or the arm reports a fault; the arm holds safely
+};
+
+/// Human-readable name of a Status, for logs and reports (not real-time: returns a literal).
+const char* ToString(Status s) noexcept;
+
+/// Base of every configure-time error in s4c. The message names the file (or object), the
+/// field, and the expected versus the actual value.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A robot model (URDF, chain selection, parameters) is malformed or inconsistent.
+class ModelError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A configuration (scenario, plant, command line) is missing a field or holds a bad value.
+class ConfigError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// True if every entry of v is finite. Real-time safe.
+template <typename Derived>
+inline bool AllFinite(const Eigen::MatrixBase<Derived>& v) noexcept {
+  return v.allFinite();
+}
+
+}  // namespace s4c

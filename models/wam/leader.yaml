@@ -1,0 +1,7 @@
+# Leader: 4-DOF WAM with the custom haptic wrist (locked, rigid mass on link 4).
+urdf: leader.urdf
+base_link: wam_base        # DH frame 0, on the J1 axis
+tip_link: wam_tool         # 4-DOF tool plate, 0.36 m beyond frame 4
+controlled_joints: [wam_j1, wam_j2, wam_j3, wam_j4]
+locked_joints: {}
+home: [0.0, -2.0, 0.0, 3.13]   # rad; arm folded on its stops

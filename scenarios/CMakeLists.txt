@@ -1,0 +1,16 @@
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(s4c_scenarios
+  config.cc
+  hold_run.cc
+)
+add_library(s4c::scenarios ALIAS s4c_scenarios)
+target_link_libraries(s4c_scenarios
+  PUBLIC s4c::sim s4c::controller
+  PRIVATE yaml-cpp s4c_warnings)
+target_compile_definitions(s4c_scenarios PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}")
+
+add_executable(s4c cli/s4c_main.cc)
+target_link_libraries(s4c PRIVATE s4c::scenarios CLI11::CLI11 nlohmann_json::nlohmann_json
+                      ${urdfdom_LIBRARIES} s4c_warnings)
+target_include_directories(s4c PRIVATE ${urdfdom_INCLUDE_DIRS})

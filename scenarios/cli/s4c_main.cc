@@ -1,0 +1,393 @@
+// s4c: the command line of the testbed. `s4c --help` lists the commands; each has --help.
+
+#include "controller/model/dynamics.h"
+#include "scenarios/config.h"
+#include "scenarios/hold_run.h"
+#include "sim/mjcf_from_urdf.h"
+#include "sim/offscreen_renderer.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <urdf_model/model.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace s4c::scenarios {
+namespace {
+
+json ToJson(const JointVector& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+std::string Fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+std::string VecText(const JointVector& v, const char* format = "%.4f") {
+  std::string s;
+  for (int i = 0; i < v.size(); ++i) s += (i ? " " : "") + Fmt(format, v(i));
+  return s;
+}
+
+// --- model selection shared by the `model` commands ---------------------------------------
+
+struct ModelArgs {
+  std::string path;  // URDF or arm YAML
+  std::string base, tip, controlled, locked;
+
+  void Add(CLI::App* cmd) {
+    cmd->add_option("model", path, "URDF file, or an arm file (models/wam/*.yaml) naming URDF and chain")
+        ->required();
+    cmd->add_option("--base", base, "base link (default: the arm file's, else the URDF root)");
+    cmd->add_option("--tip", tip, "tip link (default: the arm file's, else the only leaf link)");
+    cmd->add_option("--controlled", controlled,
+                    "controlled joints, base to tip, comma-separated (default: all movable on the path)");
+    cmd->add_option("--lock", locked, "locked joints as name=position,... [rad or m]");
+  }
+
+  RobotModel Load(std::string* urdf_path) const {
+    ChainSpec chain;
+    std::string file = ModelPath(path);
+    const std::string ext = fs::path(file).extension().string();
+    if (ext == ".yaml" || ext == ".yml") {
+      const ArmFile arm = LoadArmFile(file);
+      chain = arm.chain;
+      file = arm.urdf_path;
+    }
+    *urdf_path = file;
+    auto urdf = ParseUrdfFile(file);
+    if (!base.empty()) chain.base_link = base;
+    if (!tip.empty()) chain.tip_link = tip;
+    if (chain.base_link.empty()) chain.base_link = urdf->getRoot()->name;
+    if (chain.tip_link.empty()) {
+      std::vector<std::string> leaves;
+      for (const auto& [name, link] : urdf->links_)
+        if (link->child_joints.empty()) leaves.push_back(name);
+      if (leaves.size() != 1) {
+        std::string names;
+        for (const auto& l : leaves) names += (names.empty() ? "" : ", ") + l;
+        throw ConfigError(file + ": the URDF branches; choose the chain's end with --tip (leaf links: " + names + ")");
+      }
+      chain.tip_link = leaves[0];
+    }
+    if (!controlled.empty()) {
+      chain.controlled_joints.clear();
+      std::string s = controlled;
+      for (char& c : s)
+        if (c == ',') c = ' ';
+      std::istringstream in(s);
+      for (std::string j; in >> j;) chain.controlled_joints.push_back(j);
+    }
+    if (!locked.empty()) {
+      std::string s = locked;
+      for (char& c : s)
+        if (c == ',') c = ' ';
+      std::istringstream in(s);
+      for (std::string item; in >> item;) {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos)
+          throw ConfigError("--lock: expected name=position, found '" + item + "'");
+        chain.locked_joints[item.substr(0, eq)] =
+            ParseVector(item.substr(eq + 1), "--lock " + item.substr(0, eq))(0);
+      }
+    }
+    return RobotModel::FromUrdf(*urdf, chain, file);
+  }
+};
+
+int ModelInfo(const ModelArgs& args, bool as_json) {
+  std::string urdf_path;
+  const RobotModel model = args.Load(&urdf_path);
+  const auto& spec = model.spec();
+  if (as_json) {
+    json j;
+    j["name"] = model.name();
+    j["urdf"] = urdf_path;
+    j["base_link"] = spec.base_link;
+    j["tip_link"] = spec.tip_link;
+    j["dof"] = model.dof();
+    j["moving_mass_kg"] = model.moving_mass();
+    for (int k = 0; k < model.dof(); ++k) {
+      const auto& jt = model.joints()[k];
+      const auto& b = model.bodies()[k];
+      j["controlled_joints"].push_back(
+          {{"name", jt.name}, {"type", jt.type == JointType::kRevolute ? "revolute" : "prismatic"},
+           {"lower", jt.continuous ? json(nullptr) : json(jt.lower)},
+           {"upper", jt.continuous ? json(nullptr) : json(jt.upper)},
+           {"velocity_limit", jt.velocity_limit}, {"effort_limit", jt.effort_limit},
+           {"viscous_friction", jt.viscous_friction},
+           {"body_mass_kg", b.inertia.mass}});
+    }
+    j["locked_joints"] = json::array();
+    for (const auto& l : model.locked_joints())
+      if (l.type != "fixed")
+        j["locked_joints"].push_back({{"name", l.name}, {"type", l.type}, {"position", l.position},
+                                      {"on_path", l.on_path}});
+    for (const auto& l : model.links())
+      j["links"].push_back({{"name", l.name}, {"body", l.body}, {"mass_kg", l.mass}});
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%s  (%s)\n", model.name().c_str(), urdf_path.c_str());
+  std::printf("chain %s -> %s: %d controlled joints, gravity (%g %g %g) m/s^2 in the base frame\n",
+              spec.base_link.c_str(), spec.tip_link.c_str(), model.dof(), spec.gravity.x(),
+              spec.gravity.y(), spec.gravity.z());
+  std::printf("\ncontrolled joints\n  %-3s %-12s %-10s %9s %9s %9s %9s %10s\n", "#", "name", "type",
+              "lower", "upper", "vel", "effort", "fv");
+  for (int k = 0; k < model.dof(); ++k) {
+    const auto& jt = model.joints()[k];
+    std::printf("  %-3d %-12s %-10s %9.4f %9.4f %9.3g %9.3g %10.3g\n", k + 1, jt.name.c_str(),
+                jt.continuous ? "continuous" : jt.type == JointType::kRevolute ? "revolute" : "prismatic",
+                jt.lower, jt.upper, jt.velocity_limit, jt.effort_limit, jt.viscous_friction);
+  }
+  std::printf("\nlocked joints (frozen, merged into the body above them)\n");
+  int locked = 0;
+  for (const auto& l : model.locked_joints())
+    if (l.type != "fixed") {
+      std::printf("  %-12s %-10s at %8.4f %s\n", l.name.c_str(), l.type.c_str(), l.position,
+                  l.on_path ? "(on the path)" : "(side branch)");
+      ++locked;
+    }
+  if (!locked) std::printf("  none\n");
+  std::printf("\nmoving bodies (links merged into each)\n");
+  for (int k = 0; k < model.dof(); ++k) {
+    const BodyInertia& I = model.bodies()[k].inertia;
+    const Eigen::Vector3d c = I.com();
+    std::string names;
+    for (const auto& l : model.links())
+      if (l.body == k && l.mass > 0) names += (names.empty() ? "" : ", ") + l.name + " " + Fmt("%.4g kg", l.mass);
+    std::printf("  %d  %8.4f kg  com (%.4f, %.4f, %.4f) m  <- %s\n", k + 1, I.mass, c.x(), c.y(), c.z(),
+                names.empty() ? "massless" : names.c_str());
+  }
+  std::printf("\nmoving mass %.4f kg\n", model.moving_mass());
+  return 0;
+}
+
+int ModelId(const ModelArgs& args, const std::string& q_text, const std::string& dq_text,
+            const std::string& ddq_text, bool as_json) {
+  std::string urdf_path;
+  const RobotModel model = args.Load(&urdf_path);
+  const int n = model.dof();
+  auto vec = [n](const std::string& text, const char* what) {
+    if (text.empty()) return JointVector(JointVector::Zero(n));
+    JointVector v = ParseVector(text, what);
+    if (v.size() != n)
+      throw ConfigError(std::string(what) + ": expected " + std::to_string(n) +
+                        " values (one per controlled joint), found " + std::to_string(v.size()));
+    return v;
+  };
+  const JointVector q = vec(q_text, "--q"), dq = vec(dq_text, "--dq"), ddq = vec(ddq_text, "--ddq");
+  DynamicsWorkspace ws(model);
+  JointVector tau, g;
+  if (InverseDynamics(model, ws, q, dq, ddq, &tau) != Status::kOk ||
+      GravityTorque(model, ws, q, &g) != Status::kOk)
+    throw Error("inverse dynamics failed (non-finite result)");
+  if (as_json) {
+    json j;
+    j["model"] = model.name();
+    j["urdf"] = urdf_path;
+    for (const auto& jt : model.joints()) j["joints"].push_back(jt.name);
+    j["q"] = ToJson(q);
+    j["dq"] = ToJson(dq);
+    j["ddq"] = ToJson(ddq);
+    j["tau"] = ToJson(tau);
+    j["gravity_torque"] = ToJson(g);
+    j["units"] = {{"q", "rad"}, {"dq", "rad/s"}, {"ddq", "rad/s^2"}, {"tau", "N m"}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%s: tau = M(q) ddq + b(q, dq) dq + g(q) + F_v dq\n", model.name().c_str());
+  std::printf("  %-12s %10s %10s %10s %12s %12s\n", "joint", "q", "dq", "ddq", "tau [N m]", "g(q) [N m]");
+  for (int k = 0; k < n; ++k)
+    std::printf("  %-12s %10.4f %10.4f %10.4f %12.5f %12.5f\n", model.joints()[k].name.c_str(), q(k),
+                dq(k), ddq(k), tau(k), g(k));
+  return 0;
+}
+
+int ModelMjcf(const ModelArgs& args, const std::string& prefix) {
+  std::string urdf_path;
+  const RobotModel model = args.Load(&urdf_path);
+  auto urdf = ParseUrdfFile(urdf_path);
+  const sim::ArmMjcf out = sim::ArmMjcfFromUrdf(*urdf, model, sim::ArmPlant::Ideal(model.dof()), prefix);
+  for (const auto& w : out.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  std::cout << out.xml;
+  return 0;
+}
+
+// --- scenes ---------------------------------------------------------------------------------
+
+struct SceneArgs {
+  std::string scene = "scenes/teleop.yaml";
+  std::string camera = "overview";
+  int width = 640, height = 480;
+  void Add(CLI::App* cmd) {
+    cmd->add_option("--scene", scene, "scene file (relative paths also looked up in models/)")
+        ->capture_default_str();
+    cmd->add_option("--camera", camera, "camera of the scene MJCF to render from")->capture_default_str();
+    cmd->add_option("--width", width, "image width [px]")->capture_default_str()->check(CLI::Range(16, 1280));
+    cmd->add_option("--height", height, "image height [px]")->capture_default_str()->check(CLI::Range(16, 960));
+  }
+};
+
+void SetPose(sim::SceneConfig* scene, const std::string& arm, const std::string& text) {
+  if (text.empty()) return;
+  for (auto& a : scene->arms)
+    if (a.name == arm) {
+      JointVector q = ParseVector(text, "--q-" + arm);
+      if (q.size() != a.q_initial.size())
+        throw ConfigError("--q-" + arm + ": expected " + std::to_string(a.q_initial.size()) +
+                          " values, found " + std::to_string(q.size()));
+      a.q_initial = q;
+      return;
+    }
+  throw ConfigError("--q-" + arm + ": the scene has no arm '" + arm + "'");
+}
+
+int Render(const SceneArgs& args, const std::string& out, const std::string& q_leader,
+           const std::string& q_follower) {
+  sim::SceneConfig scene = LoadScene(ModelPath(args.scene));
+  SetPose(&scene, "leader", q_leader);
+  SetPose(&scene, "follower", q_follower);
+  sim::World world(scene);
+  sim::OffscreenRenderer renderer(world.model(), args.width, args.height);
+  sim::WritePng(out, renderer.Render(world.data(), args.camera));
+  std::printf("wrote %s (%dx%d, camera '%s')\n", out.c_str(), args.width, args.height, args.camera.c_str());
+  return 0;
+}
+
+int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
+  if (!(duration > 0)) throw ConfigError("--duration: expected > 0 s");
+  const std::string scene_path = ModelPath(args.scene);
+  sim::World world(LoadScene(scene_path));
+  fs::create_directories(out_dir);
+  sim::OffscreenRenderer renderer(world.model(), args.width, args.height);
+  sim::WritePng((fs::path(out_dir) / "start.png").string(), renderer.Render(world.data(), args.camera));
+
+  const size_t cycles = static_cast<size_t>(std::lround(duration / world.control_period())) + 1;
+  std::vector<sim::ArmRecorder> recorders;
+  for (int i = 0; i < world.arm_count(); ++i)
+    recorders.emplace_back(world.arm(i).name(), world.arm(i).dof(), cycles);
+  std::fprintf(stderr, "s4c run: %s, %d arms holding their home pose for %.1f s\n", scene_path.c_str(),
+               world.arm_count(), duration);
+  const HoldRunResult result = RunHold(world, duration, &recorders, [&](double f) {
+    std::fprintf(stderr, "\r  %5.1f %%  t = %.1f s", 100 * f, world.time());
+    std::fflush(stderr);
+  });
+  std::fprintf(stderr, "\n");
+  sim::WritePng((fs::path(out_dir) / "end.png").string(), renderer.Render(world.data(), args.camera));
+
+  json metrics;
+  metrics["scene"] = scene_path;
+  metrics["duration_s"] = result.simulated_seconds;
+  metrics["wall_s"] = result.wall_seconds;
+  metrics["real_time_factor"] = result.simulated_seconds / result.wall_seconds;
+  metrics["control_period_s"] = world.control_period();
+  metrics["substeps"] = world.substeps();
+  metrics["faults"] = result.faults;
+  metrics["mujoco_warnings"] = result.warnings;
+  std::string table;
+  bool all_ok = true;
+  for (int i = 0; i < world.arm_count(); ++i) {
+    const auto& name = world.arm(i).name();
+    const std::string csv = (fs::path(out_dir) / (name + ".csv")).string();
+    recorders[i].WriteCsv(csv);
+    metrics["arms"][name]["max_hold_error_rad"] = ToJson(result.max_error[i]);
+    metrics["arms"][name]["log"] = name + ".csv";
+    const bool ok = result.max_error[i].maxCoeff() < 1e-3;
+    all_ok = all_ok && ok;
+    table += "| " + name + " | " + VecText(result.max_error[i] * 1e3, "%.3f") + " | " + (ok ? "yes" : "**no**") + " |\n";
+  }
+  std::ofstream(fs::path(out_dir) / "metrics.json") << metrics.dump(2) << "\n";
+  std::ofstream report(fs::path(out_dir) / "report.md");
+  report << "# Lockstep hold run\n\n"
+         << "Both arms of `" << scene_path << "` hold their home pose for " << result.simulated_seconds
+         << " s with joint PID (the paper's Table II gains) plus gravity compensation from the nominal "
+            "URDF model, on the simulated plant (armature, Coulomb and viscous friction with stiction, "
+            "encoder and torque quantization, torque noise).\n\n"
+         << "| arm | max hold error per joint [mrad] | within 1 mrad |\n|---|---|---|\n"
+         << table << "\n"
+         << "Simulated " << result.simulated_seconds << " s in " << Fmt("%.3f", result.wall_seconds)
+         << " s wall (" << Fmt("%.0f", result.simulated_seconds / result.wall_seconds)
+         << "x real time), " << world.substeps() << " physics substeps per 2 ms control period, "
+         << result.faults << " faults, " << result.warnings << " MuJoCo warnings.\n\n"
+         << "![start](start.png) ![end](end.png)\n\n"
+         << "Logs: one CSV per arm (`t`, measured `q`/`dq`, reported `tau_cmd`, controller output `tau`, "
+            "true `q_true`/`dq_true`, `tau_applied` by the drives, `tau_contact_true`).\n";
+  std::printf("wrote %s (report.md, metrics.json, %d CSV logs, start.png, end.png)\n", out_dir.c_str(),
+              world.arm_count());
+  std::printf("max hold error: ");
+  for (int i = 0; i < world.arm_count(); ++i)
+    std::printf("%s %.3g mrad  ", world.arm(i).name().c_str(), 1e3 * result.max_error[i].maxCoeff());
+  std::printf("\n");
+  return all_ok && result.faults == 0 ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace s4c::scenarios
+
+int main(int argc, char** argv) {
+  using namespace s4c::scenarios;
+  CLI::App app{"s4c: sensorless four-channel bilateral teleoperation testbed (Barrett WAMs, MuJoCo)"};
+  app.require_subcommand(1);
+  app.footer("Model files are looked up relative to the working directory, then in models/ (" + ModelsDir() +
+             ", or $S4C_MODELS).");
+
+  CLI::App* model = app.add_subcommand("model", "inspect a robot model (URDF or arm file)");
+  model->require_subcommand(1);
+  ModelArgs info_args, id_args, mjcf_args;
+  bool info_json = false, id_json = false;
+  CLI::App* info = model->add_subcommand("info", "joints, limits, masses, controlled and locked joints");
+  info_args.Add(info);
+  info->add_flag("--json", info_json, "print JSON");
+  CLI::App* id = model->add_subcommand("id", "inverse-dynamics torques tau(q, dq, ddq) of eq. 12");
+  id_args.Add(id);
+  std::string q, dq, ddq;
+  id->add_option("--q", q, "joint positions [rad], comma-separated")->required();
+  id->add_option("--dq", dq, "joint velocities [rad/s] (default 0)");
+  id->add_option("--ddq", ddq, "joint accelerations [rad/s^2] (default 0)");
+  id->add_flag("--json", id_json, "print JSON");
+  CLI::App* mjcf = model->add_subcommand("mjcf", "print the MJCF the simulator generates from the URDF");
+  mjcf_args.Add(mjcf);
+  std::string prefix;
+  mjcf->add_option("--prefix", prefix, "name prefix, e.g. leader/");
+
+  SceneArgs render_args, run_args;
+  CLI::App* render = app.add_subcommand("render", "render the scene off-screen (OSMesa) to a PNG");
+  render_args.Add(render);
+  std::string render_out = "scene.png", q_leader, q_follower;
+  render->add_option("--out", render_out, "PNG file to write")->capture_default_str();
+  render->add_option("--q-leader", q_leader, "leader joint positions [rad] (default: home)");
+  render->add_option("--q-follower", q_follower, "follower joint positions [rad] (default: home)");
+
+  CLI::App* run = app.add_subcommand(
+      "run", "main job: lockstep run of both arms holding home; writes logs, metrics, renders, report");
+  run_args.Add(run);
+  double duration = 10.0;
+  std::string run_out = "results/run";
+  run->add_option("--duration", duration, "simulated seconds")->capture_default_str();
+  run->add_option("--out", run_out, "output folder")->capture_default_str();
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (info->parsed()) return ModelInfo(info_args, info_json);
+    if (id->parsed()) return ModelId(id_args, q, dq, ddq, id_json);
+    if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix);
+    if (render->parsed()) return Render(render_args, render_out, q_leader, q_follower);
+    if (run->parsed()) return Run(run_args, duration, run_out);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "s4c: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

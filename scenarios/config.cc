@@ -1,0 +1,212 @@
+#include "scenarios/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#ifndef S4C_MODELS_DIR
+#define S4C_MODELS_DIR "models"
+#endif
+
+namespace s4c::scenarios {
+namespace fs = std::filesystem;
+namespace {
+
+std::string Where(const std::string& file, const YAML::Node& node, const std::string& field) {
+  std::string s = file;
+  if (node.Mark().line >= 0) s += ":" + std::to_string(node.Mark().line + 1);
+  return s + ": " + field;
+}
+
+YAML::Node LoadYaml(const std::string& path) {
+  if (!fs::exists(path)) throw ConfigError(path + ": file not found");
+  try {
+    YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap()) throw ConfigError(path + ": expected a mapping at the top level");
+    return root;
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+}
+
+YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& file,
+                    const std::string& context = "") {
+  const YAML::Node n = map[key];
+  if (!n) throw ConfigError(Where(file, map, context + key) + ": missing");
+  return n;
+}
+
+std::string String(const YAML::Node& n, const std::string& file, const std::string& field) {
+  if (!n.IsScalar()) throw ConfigError(Where(file, n, field) + ": expected a string");
+  return n.as<std::string>();
+}
+
+double Double(const YAML::Node& n, const std::string& file, const std::string& field) {
+  if (!n.IsScalar()) throw ConfigError(Where(file, n, field) + ": expected a number");
+  try {
+    const double v = n.as<double>();
+    if (!std::isfinite(v)) throw ConfigError(Where(file, n, field) + ": expected a finite number");
+    return v;
+  } catch (const YAML::Exception&) {
+    throw ConfigError(Where(file, n, field) + ": expected a number, found '" + n.as<std::string>() + "'");
+  }
+}
+
+JointVector Vector(const YAML::Node& n, const std::string& file, const std::string& field,
+                   int expected_size) {
+  if (!n.IsSequence()) throw ConfigError(Where(file, n, field) + ": expected a list of numbers");
+  if (expected_size >= 0 && static_cast<int>(n.size()) != expected_size)
+    throw ConfigError(Where(file, n, field) + ": expected " + std::to_string(expected_size) +
+                      " values (one per controlled joint), found " + std::to_string(n.size()));
+  if (n.size() > static_cast<size_t>(kMaxDof))
+    throw ConfigError(Where(file, n, field) + ": more than kMaxDof values");
+  JointVector v(static_cast<int>(n.size()));
+  for (size_t i = 0; i < n.size(); ++i)
+    v(static_cast<int>(i)) = Double(n[i], file, field + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+std::string Resolve(const std::string& base_file, const std::string& relative) {
+  const fs::path p(relative);
+  if (p.is_absolute()) return p.string();
+  return (fs::path(base_file).parent_path() / p).lexically_normal().string();
+}
+
+}  // namespace
+
+std::string ModelsDir() {
+  if (const char* env = std::getenv("S4C_MODELS")) return env;
+  return S4C_MODELS_DIR;
+}
+
+std::string ModelPath(const std::string& relative) {
+  const fs::path p(relative);
+  if (p.is_absolute() || fs::exists(p)) return p.string();
+  return (fs::path(ModelsDir()) / p).string();
+}
+
+JointVector ParseVector(const std::string& text, const std::string& what) {
+  std::string s = text;
+  for (char& c : s)
+    if (c == ',') c = ' ';
+  std::istringstream in(s);
+  std::vector<double> values;
+  std::string token;
+  while (in >> token) {
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (end == token.c_str() || *end != '\0' || !std::isfinite(v))
+      throw ConfigError(what + ": expected a number, found '" + token + "'");
+    values.push_back(v);
+  }
+  if (values.size() > static_cast<size_t>(kMaxDof))
+    throw ConfigError(what + ": more than " + std::to_string(kMaxDof) + " values");
+  JointVector v(static_cast<int>(values.size()));
+  for (size_t i = 0; i < values.size(); ++i) v(static_cast<int>(i)) = values[i];
+  return v;
+}
+
+ArmFile LoadArmFile(const std::string& path) {
+  const YAML::Node root = LoadYaml(path);
+  ArmFile arm;
+  arm.path = path;
+  arm.urdf_path = Resolve(path, String(Required(root, "urdf", path), path, "urdf"));
+  arm.chain.base_link = String(Required(root, "base_link", path), path, "base_link");
+  arm.chain.tip_link = String(Required(root, "tip_link", path), path, "tip_link");
+  if (const YAML::Node c = root["controlled_joints"]) {
+    if (!c.IsSequence()) throw ConfigError(Where(path, c, "controlled_joints") + ": expected a list of joint names");
+    for (size_t i = 0; i < c.size(); ++i)
+      arm.chain.controlled_joints.push_back(String(c[i], path, "controlled_joints"));
+  }
+  if (const YAML::Node l = root["locked_joints"]) {
+    if (!l.IsMap()) throw ConfigError(Where(path, l, "locked_joints") + ": expected a mapping joint: position");
+    for (const auto& kv : l)
+      arm.chain.locked_joints[kv.first.as<std::string>()] =
+          Double(kv.second, path, "locked_joints." + kv.first.as<std::string>());
+  }
+  try {
+    arm.chain.Validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
+  arm.home = Vector(Required(root, "home", path), path, "home", -1);
+  return arm;
+}
+
+sim::ArmPlant LoadPlant(const std::string& path, const std::string& arm, int dof) {
+  const YAML::Node root = LoadYaml(path);
+  const YAML::Node p = Required(root, arm, path);
+  if (!p.IsMap()) throw ConfigError(Where(path, p, arm) + ": expected a mapping of plant fields");
+  sim::ArmPlant plant = sim::ArmPlant::Ideal(dof);
+  const std::string ctx = arm + ".";
+  struct Field {
+    const char* name;
+    JointVector* v;
+  };
+  for (const Field& f : {Field{"armature", &plant.armature}, Field{"viscous", &plant.viscous},
+                         Field{"coulomb", &plant.coulomb}, Field{"stiction", &plant.stiction},
+                         Field{"offset", &plant.offset},
+                         Field{"encoder_resolution", &plant.encoder_resolution},
+                         Field{"torque_resolution", &plant.torque_resolution},
+                         Field{"torque_limit", &plant.torque_limit},
+                         Field{"torque_noise", &plant.torque_noise},
+                         Field{"hold_damping", &plant.hold_damping}}) {
+    if (const YAML::Node n = p[f.name]) *f.v = Vector(n, path, ctx + f.name, dof);
+  }
+  if (!p["stiction"]) plant.stiction = plant.coulomb;
+  if (const YAML::Node n = p["stribeck_velocity"]) plant.stribeck_velocity = Double(n, path, ctx + "stribeck_velocity");
+  if (const YAML::Node n = p["velocity_cutoff"]) plant.velocity_cutoff = Double(n, path, ctx + "velocity_cutoff");
+  for (const auto& kv : p) {
+    static const char* known[] = {"armature", "viscous", "coulomb", "stiction", "offset",
+                                  "encoder_resolution", "torque_resolution", "torque_limit",
+                                  "torque_noise", "hold_damping", "stribeck_velocity",
+                                  "velocity_cutoff"};
+    const std::string key = kv.first.as<std::string>();
+    bool ok = false;
+    for (const char* k : known) ok = ok || key == k;
+    if (!ok) throw ConfigError(Where(path, kv.first, ctx + key) + ": unknown plant field");
+  }
+  plant.Validate(dof, path + ": " + arm);
+  return plant;
+}
+
+sim::SceneConfig LoadScene(const std::string& path) {
+  const YAML::Node root = LoadYaml(path);
+  sim::SceneConfig scene;
+  scene.mjcf_path = Resolve(path, String(Required(root, "mjcf", path), path, "mjcf"));
+  const std::string plant_path = Resolve(path, String(Required(root, "plant", path), path, "plant"));
+  if (const YAML::Node n = root["control_period"]) scene.control_period = Double(n, path, "control_period");
+  if (const YAML::Node n = root["timestep"]) scene.timestep = Double(n, path, "timestep");
+  if (const YAML::Node n = root["seed"]) {
+    const double s = Double(n, path, "seed");
+    if (s < 0 || s != std::floor(s)) throw ConfigError(Where(path, n, "seed") + ": expected a whole number >= 0");
+    scene.seed = static_cast<std::uint64_t>(s);
+  }
+  const YAML::Node arms = Required(root, "arms", path);
+  if (!arms.IsSequence() || arms.size() == 0)
+    throw ConfigError(Where(path, arms, "arms") + ": expected a non-empty list of arms");
+  for (size_t i = 0; i < arms.size(); ++i) {
+    const YAML::Node a = arms[i];
+    const std::string ctx = "arms[" + std::to_string(i) + "].";
+    sim::ArmSetup setup;
+    setup.name = String(Required(a, "name", path, ctx), path, ctx + "name");
+    const ArmFile file = LoadArmFile(Resolve(path, String(Required(a, "arm", path, ctx), path, ctx + "arm")));
+    setup.urdf_path = file.urdf_path;
+    setup.chain = file.chain;
+    setup.include_file = String(Required(a, "include", path, ctx), path, ctx + "include");
+    const RobotModel model = RobotModel::FromUrdfFile(file.urdf_path, file.chain);
+    if (file.home.size() != model.dof())
+      throw ConfigError(file.path + ": home: expected " + std::to_string(model.dof()) +
+                        " values (one per controlled joint), found " + std::to_string(file.home.size()));
+    setup.q_initial = file.home;
+    setup.plant = LoadPlant(plant_path, setup.name, model.dof());
+    scene.arms.push_back(std::move(setup));
+  }
+  scene.Validate();
+  return scene;
+}
+
+}  // namespace s4c::scenarios

@@ -1,0 +1,38 @@
+#pragma once
+// Loading of the YAML files in models/: arm files (URDF + chain + home pose), plant files and
+// scene files. Configure time only; every error names the file, the line, the field, and the
+// expected versus found value.
+
+#include "controller/model/robot_model.h"
+#include "sim/plant.h"
+#include "sim/world.h"
+
+#include <string>
+
+namespace s4c::scenarios {
+
+/// An arm file (models/wam/leader.yaml): which URDF, which chain, where home is.
+struct ArmFile {
+  std::string path;       ///< the arm file itself
+  std::string urdf_path;  ///< resolved relative to the arm file
+  ChainSpec chain;
+  JointVector home;       ///< [rad], one per controlled joint
+};
+
+/// Reads an arm file. Throws ConfigError.
+ArmFile LoadArmFile(const std::string& path);
+/// Reads the plant of `arm` from a plant file; `dof` is the arm's number of controlled joints.
+sim::ArmPlant LoadPlant(const std::string& path, const std::string& arm, int dof);
+/// Reads a scene file (models/scenes/teleop.yaml) with its arms and plant; every arm starts
+/// at its home pose. Throws ConfigError / ModelError.
+sim::SceneConfig LoadScene(const std::string& path);
+
+/// The models/ folder of this build (compiled in), or $S4C_MODELS if that is set.
+std::string ModelsDir();
+/// `relative` resolved against ModelsDir() unless it is absolute or exists as given.
+std::string ModelPath(const std::string& relative);
+
+/// Parses "a,b,c" or "a b c" into a vector. Throws ConfigError naming `what`.
+JointVector ParseVector(const std::string& text, const std::string& what);
+
+}  // namespace s4c::scenarios

@@ -1,0 +1,77 @@
+#pragma once
+// Headless rendering of a MuJoCo scene from one of the model's named cameras, through an OSMesa
+// (software) OpenGL context, plus a small PNG writer. Used for scenario snapshots and videos.
+//
+// Linking: libmujoco, libOSMesa and libpng only (libmujoco itself links no GL; it dlsym()s GL
+// entry points at mjr_makeContext). Never let libEGL into the process: MuJoCo's loader then
+// takes EGL's entry points, finds no EGL context and calls mju_error, which prints "Press Enter
+// to exit" and exits; the constructor detects libEGL and throws instead. libGL (glvnd) is not
+// needed; it happened to work when tested, but keep it out too.
+
+#include <mujoco/mujoco.h>
+
+#include <string>
+#include <vector>
+
+namespace s4c::sim {
+
+/// An 8-bit RGB image: row-major, top row first, 3 bytes per pixel (size = 3 * width * height).
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<unsigned char> rgb;
+};
+
+/// Renders frames of one model, offscreen, with its own OSMesa context. Not real-time safe
+/// (software rasterisation, allocations); one instance per thread, and the OpenGL context is
+/// made current on the constructing thread (Render makes it current again before drawing).
+class OffscreenRenderer {
+ public:
+  /// Maximum number of geoms in the abstract scene.
+  static constexpr int kMaxGeom = 2000;
+
+  /// Creates the OSMesa context and MuJoCo's rendering context for `model` (which must outlive
+  /// the renderer), with a width x height pixel viewport. Throws s4c::Error if width or height
+  /// is not positive or exceeds the model's offscreen buffer (<visual><global offwidth
+  /// offheight>), if libEGL is loaded into the process (see above), or if the OSMesa context
+  /// cannot be created or made current. A GL failure inside mjr_makeContext itself goes to
+  /// mju_error (MuJoCo's handler), not to an exception.
+  OffscreenRenderer(const mjModel* model, int width, int height);
+  ~OffscreenRenderer();
+
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+  OffscreenRenderer(OffscreenRenderer&&) = delete;
+  OffscreenRenderer& operator=(OffscreenRenderer&&) = delete;
+
+  /// Renders state `data` (of the constructor's model) as seen from the model camera named
+  /// `camera`, returning a width x height image, top row first. Throws s4c::Error if the model
+  /// has no camera of that name (the message lists the cameras it has). `data` is not modified.
+  Image Render(const mjData* data, const std::string& camera);
+
+  /// Viewport width in pixels.
+  int Width() const { return width_; }
+  /// Viewport height in pixels.
+  int Height() const { return height_; }
+
+ private:
+  void MakeCurrent();
+
+  const mjModel* model_;
+  int width_;
+  int height_;
+  void* osmesa_ = nullptr;               // OSMesaContext (kept opaque so GL/osmesa.h stays private)
+  std::vector<unsigned char> buffer_;    // OSMesa colour buffer, RGBA, width_ x height_
+  std::vector<unsigned char> readback_;  // mjr_readPixels output, RGB, bottom row first
+  mjvScene scene_;
+  mjvCamera camera_;
+  mjvOption option_;
+  mjrContext context_;
+};
+
+/// Writes `image` to `path` as an 8-bit RGB PNG. Throws s4c::Error naming the path if the file
+/// cannot be opened or written, or if the image's size and pixel count disagree. Not real-time
+/// safe.
+void WritePng(const std::string& path, const Image& image);
+
+}  // namespace s4c::sim

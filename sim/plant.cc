@@ -1,0 +1,50 @@
+#include "sim/plant.h"
+
+#include <cmath>
+
+namespace s4c::sim {
+
+ArmPlant ArmPlant::Ideal(int dof) {
+  ArmPlant p;
+  for (JointVector* v : {&p.armature, &p.viscous, &p.coulomb, &p.stiction, &p.offset,
+                         &p.encoder_resolution, &p.torque_resolution, &p.torque_limit,
+                         &p.torque_noise})
+    v->setZero(dof);
+  p.hold_damping.setConstant(dof, 5.0);
+  return p;
+}
+
+void ArmPlant::Validate(int dof, const std::string& where) const {
+  auto check = [&](const JointVector& v, const char* field) {
+    if (v.size() != dof)
+      throw ConfigError(where + ": " + field + ": expected " + std::to_string(dof) +
+                        " values (one per controlled joint), found " + std::to_string(v.size()));
+    for (int i = 0; i < dof; ++i)
+      if (!std::isfinite(v(i)) || v(i) < 0)
+        throw ConfigError(where + ": " + field + "[" + std::to_string(i) +
+                          "]: expected a finite value >= 0, found " + std::to_string(v(i)));
+  };
+  check(armature, "armature");
+  check(viscous, "viscous");
+  check(coulomb, "coulomb");
+  check(stiction, "stiction");
+  check(encoder_resolution, "encoder_resolution");
+  check(torque_resolution, "torque_resolution");
+  check(torque_limit, "torque_limit");
+  check(torque_noise, "torque_noise");
+  check(hold_damping, "hold_damping");
+  if (offset.size() != dof || !offset.allFinite())
+    throw ConfigError(where + ": offset: expected " + std::to_string(dof) + " finite values");
+  for (int i = 0; i < dof; ++i)
+    if (stiction(i) < coulomb(i))
+      throw ConfigError(where + ": stiction[" + std::to_string(i) + "]: expected >= coulomb (" +
+                        std::to_string(coulomb(i)) + "), found " + std::to_string(stiction(i)));
+  if (!(stribeck_velocity > 0) || !std::isfinite(stribeck_velocity))
+    throw ConfigError(where + ": stribeck_velocity: expected > 0, found " +
+                      std::to_string(stribeck_velocity));
+  if (!(velocity_cutoff > 0) || !std::isfinite(velocity_cutoff))
+    throw ConfigError(where + ": velocity_cutoff: expected > 0 rad/s, found " +
+                      std::to_string(velocity_cutoff));
+}
+
+}  // namespace s4c::sim

@@ -1,0 +1,39 @@
+#pragma once
+// What the simulated plant has that the controller's rigid-body model does not: drive
+// friction, reflected rotor inertia, encoder and torque quantization, saturation and noise.
+// Loaded from the plant file next to the scene (scenarios/ parses it), never from the URDF.
+
+#include "controller/common.h"
+
+#include <string>
+
+namespace s4c::sim {
+
+/// Per-joint plant parameters of one arm; every vector has one entry per controlled joint.
+///
+/// Friction torque opposing the joint velocity v:
+///   tau_f = F_v v + (F_c + (F_s - F_c) exp(-(v / v_s)^2)) sign(v),
+/// realised as MuJoCo dry friction (frictionloss = F_s, a constraint that also holds the joint
+/// at rest up to F_s) plus an explicit torque F_v v - (F_s - F_c)(1 - exp(-(v/v_s)^2)) sign(v).
+struct ArmPlant {
+  JointVector armature;            ///< reflected rotor inertia [kg m^2]
+  JointVector viscous;             ///< F_v [N m s/rad]
+  JointVector coulomb;             ///< F_c [N m]
+  JointVector stiction;            ///< breakaway torque F_s >= F_c [N m]
+  double stribeck_velocity = 0.05; ///< v_s [rad/s]
+  JointVector offset;              ///< constant torque bias of the drive [N m]
+  JointVector encoder_resolution;  ///< joint angle per encoder count [rad]; 0 = exact
+  JointVector torque_resolution;   ///< joint torque per command count [N m]; 0 = exact
+  JointVector torque_limit;        ///< saturation [N m]; 0 = the URDF effort limit
+  JointVector torque_noise;        ///< std of additive Gaussian torque noise per period [N m]
+  JointVector hold_damping;        ///< damping applied while holding after a fault [N m s/rad]
+  double velocity_cutoff = 180.0;  ///< libbarrett velocity low-pass [rad/s]
+
+  /// A plant with no friction, no armature, no quantization and no noise (the rigid body only).
+  static ArmPlant Ideal(int dof);
+  /// Throws ConfigError naming `where` and the field if a size differs from dof, a value is
+  /// negative or NaN, or stiction < coulomb.
+  void Validate(int dof, const std::string& where) const;
+};
+
+}  // namespace s4c::sim

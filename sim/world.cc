@@ -1,0 +1,270 @@
+#include "sim/world.h"
+
+#include "sim/mjcf_from_urdf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+
+namespace s4c::sim {
+namespace {
+
+double Quantize(double x, double step) noexcept {
+  return step > 0 ? step * std::nearbyint(x / step) : x;
+}
+
+void AddToVfs(mjVFS* vfs, const std::string& name, const std::string& text) {
+  if (mj_makeEmptyFileVFS(vfs, name.c_str(), static_cast<int>(text.size())) != 0)
+    throw ConfigError("scene: cannot add '" + name + "' to MuJoCo's virtual file system (duplicate name?)");
+  const int i = mj_findFileVFS(vfs, name.c_str());
+  std::memcpy(vfs->filedata[i], text.data(), text.size());
+}
+
+}  // namespace
+
+void SceneConfig::Validate() const {
+  if (mjcf_path.empty()) throw ConfigError("scene: mjcf: no scene file given");
+  if (!(control_period > 0) || !std::isfinite(control_period))
+    throw ConfigError("scene: control_period: expected > 0 s, found " + std::to_string(control_period));
+  if (!(timestep > 0) || timestep > control_period)
+    throw ConfigError("scene: timestep: expected 0 < timestep <= control_period (" +
+                      std::to_string(control_period) + " s), found " + std::to_string(timestep));
+  const double n = control_period / timestep;
+  if (std::fabs(n - std::round(n)) > 1e-9)
+    throw ConfigError("scene: timestep " + std::to_string(timestep) +
+                      " s does not divide the control period " + std::to_string(control_period) + " s");
+  std::set<std::string> names;
+  for (const auto& a : arms) {
+    if (a.name.empty()) throw ConfigError("scene: arms: an arm has no name");
+    if (!names.insert(a.name).second) throw ConfigError("scene: arms: '" + a.name + "' appears twice");
+    if (a.urdf_path.empty()) throw ConfigError("scene: arm '" + a.name + "': no URDF given");
+    if (a.include_file.empty()) throw ConfigError("scene: arm '" + a.name + "': no include file name");
+  }
+}
+
+World::World(const SceneConfig& config) : config_(config) {
+  config_.Validate();
+  substeps_ = static_cast<int>(std::lround(config_.control_period / config_.timestep));
+
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  try {
+    for (size_t i = 0; i < config_.arms.size(); ++i) {
+      const ArmSetup& setup = config_.arms[i];
+      auto arm = std::unique_ptr<SimArm>(new SimArm());
+      arm->name_ = setup.name;
+      arm->urdf_path_ = setup.urdf_path;
+      auto urdf = ParseUrdfFile(setup.urdf_path);
+      RobotModel model = RobotModel::FromUrdf(*urdf, setup.chain, setup.urdf_path);
+      setup.plant.Validate(model.dof(), setup.name + " plant");
+      ArmMjcf mjcf = ArmMjcfFromUrdf(*urdf, model, setup.plant, setup.name + "/");
+      AddToVfs(vfs.get(), setup.include_file, mjcf.xml);
+      generated_.emplace_back(setup.include_file, mjcf.xml);
+      arm->model_ = std::make_unique<RobotModel>(std::move(model));
+      arm->plant_ = setup.plant;
+      arm->dof_ = arm->model_->dof();
+      arm->period_ = config_.control_period;
+      std::seed_seq seq{static_cast<std::uint64_t>(config_.seed), static_cast<std::uint64_t>(i)};
+      arm->rng_.seed(seq);
+      arms_.push_back(std::move(arm));
+    }
+    char error[1024] = "";
+    model_ = mj_loadXML(config_.mjcf_path.c_str(), vfs.get(), error, sizeof(error));
+    mj_deleteVFS(vfs.get());
+    if (!model_) throw ConfigError(config_.mjcf_path + ": MuJoCo cannot load the scene: " + error);
+  } catch (...) {
+    mj_deleteVFS(vfs.get());
+    throw;
+  }
+  if (model_->opt.integrator != mjINT_EULER) {
+    mj_deleteModel(model_);
+    model_ = nullptr;
+    throw ConfigError(config_.mjcf_path +
+                      ": <option integrator>: lockstep stepping (mj_step1/mj_step2) needs \"Euler\"");
+  }
+  model_->opt.timestep = config_.timestep;
+  data_ = mj_makeData(model_);
+
+  for (size_t i = 0; i < arms_.size(); ++i) {
+    SimArm& arm = *arms_[i];
+    const ArmSetup& setup = config_.arms[i];
+    const int n = arm.dof_;
+    arm.mj_data_ = data_;
+    for (const auto& joint : arm.model_->joints()) {
+      const std::string name = setup.name + "/" + joint.name;
+      const int id = mj_name2id(model_, mjOBJ_JOINT, name.c_str());
+      if (id < 0)
+        throw ConfigError(config_.mjcf_path + ": joint '" + name + "' not in the scene; does it have <include file=\"" +
+                          setup.include_file + "\"/>?");
+      arm.joint_ids_.push_back(id);
+      arm.qpos_adr_.push_back(model_->jnt_qposadr[id]);
+      arm.dof_adr_.push_back(model_->jnt_dofadr[id]);
+    }
+    if (setup.q_initial.size() != n || !setup.q_initial.allFinite())
+      throw ConfigError("scene: arm '" + setup.name + "': initial pose: expected " + std::to_string(n) +
+                        " finite values, found " + std::to_string(setup.q_initial.size()));
+    for (int k = 0; k < n; ++k) data_->qpos[arm.qpos_adr_[k]] = setup.q_initial(k);
+  }
+  mj_forward(model_, data_);
+
+  for (size_t i = 0; i < arms_.size(); ++i) {
+    SimArm& arm = *arms_[i];
+    const ArmSetup& setup = config_.arms[i];
+    // The controller's model wants gravity in its base frame, as the arm is mounted.
+    const std::string base = setup.name + "/" + setup.chain.base_link;
+    const int body = mj_name2id(model_, mjOBJ_BODY, base.c_str());
+    if (body < 0) throw ConfigError(config_.mjcf_path + ": body '" + base + "' not in the scene");
+    Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R_WB(data_->xmat + 9 * body);
+    const Eigen::Vector3d g_W(model_->opt.gravity[0], model_->opt.gravity[1], model_->opt.gravity[2]);
+    ChainSpec chain = setup.chain;
+    chain.gravity = R_WB.transpose() * g_W;
+    arm.model_ = std::make_unique<RobotModel>(RobotModel::FromUrdfFile(setup.urdf_path, chain));
+    const int n = arm.dof_;
+    arm.tau_cmd_.setZero(n);
+    arm.tau_applied_.setZero(n);
+    arm.tau_noise_now_.setZero(n);
+    arm.tau_contact_.setZero(n);
+    arm.tau_limit_ = arm.plant_.torque_limit;
+    const JointVector effort = arm.model_->effort_limits();
+    for (int k = 0; k < n; ++k) {
+      if (arm.tau_limit_(k) <= 0) arm.tau_limit_(k) = effort(k);
+      if (arm.tau_limit_(k) <= 0) arm.tau_limit_(k) = std::numeric_limits<double>::infinity();
+    }
+    arm.velocity_ = BackwardDifferenceVelocity(arm.plant_.velocity_cutoff, config_.control_period, n);
+    arm.q_meas_.setZero(n);
+    arm.dq_meas_.setZero(n);
+    arm.Sample(model_, data_);
+    arm.velocity_.Reset(arm.q_meas_);
+    arm.dq_meas_.setZero(n);
+    arm.cycle_ = 0;
+  }
+  efc_contact_.assign(static_cast<size_t>(std::max(model_->njmax, 1)), 0.0);
+  qfrc_contact_.assign(static_cast<size_t>(std::max(model_->nv, 1)), 0.0);
+}
+
+World::~World() {
+  if (data_) mj_deleteData(data_);
+  if (model_) mj_deleteModel(model_);
+}
+
+SimArm& World::arm(const std::string& name) {
+  for (auto& a : arms_)
+    if (a->name_ == name) return *a;
+  std::string names;
+  for (auto& a : arms_) names += (names.empty() ? "" : ", ") + a->name_;
+  throw ConfigError("scene: no arm called '" + name + "' (arms: " + names + ")");
+}
+
+int World::warning_count() const noexcept {
+  int n = 0;
+  for (int i = 0; i < mjNWARNING; ++i) n += data_->warning[i].number;
+  return n;
+}
+
+void World::AccumulateContacts(double weight) noexcept {
+  if (data_->ncon == 0) return;
+  const int nefc = data_->nefc;
+  bool any = false;
+  for (int r = 0; r < nefc; ++r) {
+    const int type = data_->efc_type[r];
+    const bool contact = type == mjCNSTR_CONTACT_FRICTIONLESS || type == mjCNSTR_CONTACT_PYRAMIDAL ||
+                         type == mjCNSTR_CONTACT_ELLIPTIC;
+    efc_contact_[r] = contact ? data_->efc_force[r] : 0.0;
+    any = any || contact;
+  }
+  if (!any) return;
+  mj_mulJacTVec(model_, data_, qfrc_contact_.data(), efc_contact_.data());
+  for (auto& arm : arms_)
+    for (int k = 0; k < arm->dof_; ++k) arm->tau_contact_(k) += weight * qfrc_contact_[arm->dof_adr_[k]];
+}
+
+Status World::Step() noexcept {
+  for (auto& arm : arms_) {
+    arm->tau_contact_.setZero();
+    for (int k = 0; k < arm->dof_; ++k)
+      arm->tau_noise_now_(k) = arm->plant_.torque_noise(k) > 0 ? arm->plant_.torque_noise(k) * arm->normal_(arm->rng_) : 0.0;
+  }
+  const int bad_before = data_->warning[mjWARN_BADQACC].number;
+  const double weight = 1.0 / substeps_;
+  for (int s = 0; s < substeps_; ++s) {
+    mj_step1(model_, data_);
+    for (auto& arm : arms_) arm->ApplySubstep(model_, data_);
+    mj_step2(model_, data_);
+    AccumulateContacts(weight);
+  }
+  for (auto& arm : arms_) arm->Sample(model_, data_);
+  if (data_->warning[mjWARN_BADQACC].number != bad_before) {
+    for (auto& arm : arms_) arm->Hold();
+    return Status::kFault;
+  }
+  return Status::kOk;
+}
+
+void SimArm::ApplySubstep(const mjModel*, mjData* d) noexcept {
+  for (int k = 0; k < dof_; ++k) {
+    const double v = d->qvel[dof_adr_[k]];
+    const double drive = holding_ ? -plant_.hold_damping(k) * v
+                                  : tau_cmd_(k) + tau_noise_now_(k) - plant_.offset(k);
+    // Dry friction up to F_s is MuJoCo's frictionloss; sliding lowers it towards F_c.
+    const double x = v / plant_.stribeck_velocity;
+    const double sign = (v > 0) - (v < 0);
+    const double relief = (plant_.stiction(k) - plant_.coulomb(k)) * (1.0 - std::exp(-x * x)) * sign;
+    d->qfrc_applied[dof_adr_[k]] = drive - plant_.viscous(k) * v + relief;
+    tau_applied_(k) = drive;
+  }
+}
+
+void SimArm::Sample(const mjModel*, const mjData* d) noexcept {
+  for (int k = 0; k < dof_; ++k)
+    q_meas_(k) = Quantize(d->qpos[qpos_adr_[k]], plant_.encoder_resolution(k));
+  dq_meas_ = velocity_.Step(q_meas_);
+  t_ = d->time;
+  ++cycle_;
+}
+
+Status SimArm::Read(ArmState* state) noexcept {
+  state->t = t_;
+  state->q = q_meas_;
+  state->dq = dq_meas_;
+  state->tau_cmd = tau_cmd_;
+  state->cycle = cycle_;
+  state->status = holding_ ? Status::kFault : Status::kOk;
+  return state->status;
+}
+
+Status SimArm::Write(const JointVector& tau) noexcept {
+  if (tau.size() != dof_) {
+    Hold();
+    return Status::kBadSize;
+  }
+  if (!tau.allFinite()) {
+    Hold();
+    return Status::kNotFinite;
+  }
+  Status s = Status::kOk;
+  for (int k = 0; k < dof_; ++k) {
+    double t = tau(k);
+    if (std::fabs(t) > tau_limit_(k)) {
+      t = std::copysign(tau_limit_(k), t);
+      s = Status::kLimit;
+    }
+    tau_cmd_(k) = Quantize(t, plant_.torque_resolution(k));
+  }
+  return s;
+}
+
+JointVector SimArm::TrueQ() const noexcept {
+  JointVector q(dof_);
+  for (int k = 0; k < dof_; ++k) q(k) = mj_data_->qpos[qpos_adr_[k]];
+  return q;
+}
+
+JointVector SimArm::TrueDq() const noexcept {
+  JointVector dq(dof_);
+  for (int k = 0; k < dof_; ++k) dq(k) = mj_data_->qvel[dof_adr_[k]];
+  return dq;
+}
+
+}  // namespace s4c::sim

@@ -1,0 +1,149 @@
+#pragma once
+// The simulated world: one MuJoCo model holding both arms (and, later, the environment),
+// stepped in lockstep with the controllers. Each control period (2 ms) the caller reads every
+// arm's state, runs the controllers and writes their torques; World::Step then integrates
+// physics substeps (0.5 ms by default) holding those torques.
+//
+// Each arm sits behind the backend seam (SimArm implements ArmBackend): it reports what a WAM
+// reports (encoder-quantized positions, libbarrett velocities, the torque commanded last
+// cycle) and applies torques as a WAM does (saturated, quantized, optional noise; drive
+// friction from the plant). The true state and the true external (contact) torques are kept
+// for scoring; the controller-facing interface never shows them.
+
+#include "controller/backend.h"
+#include "controller/estimation/filters.h"
+#include "controller/model/robot_model.h"
+#include "sim/plant.h"
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace s4c::sim {
+
+/// One arm of the scene.
+struct ArmSetup {
+  std::string name;          ///< "leader", "follower"; also the MJCF name prefix ("leader/")
+  std::string urdf_path;     ///< URDF file (the arm's rigid-body source of truth)
+  ChainSpec chain;           ///< base, tip, controlled and locked joints (gravity is set by the scene)
+  ArmPlant plant;            ///< friction, armature, quantization, limits, noise
+  JointVector q_initial;     ///< initial joint positions [rad]
+  std::string include_file;  ///< the name the scene MJCF uses in <include file="..."/> for this arm
+};
+
+struct SceneConfig {
+  std::string mjcf_path;          ///< the scene MJCF (floor, lights, cameras, mounts with includes)
+  std::vector<ArmSetup> arms;
+  double control_period = 0.002;  ///< [s]
+  double timestep = 0.0005;       ///< physics substep [s]; must divide the control period
+  std::uint64_t seed = 1;         ///< seeds every random source of the plant
+
+  /// Throws ConfigError on a bad period, timestep, missing arm field or duplicate name.
+  void Validate() const;
+};
+
+class World;
+
+/// A simulated WAM behind the backend seam.
+class SimArm final : public ArmBackend {
+ public:
+  int dof() const noexcept override { return dof_; }
+  double period() const noexcept override { return period_; }
+  Status Read(ArmState* state) noexcept override;
+  Status Write(const JointVector& tau) noexcept override;
+  void Hold() noexcept override { holding_ = true; }
+  void Resume() noexcept override { holding_ = false; }
+  bool holding() const noexcept override { return holding_; }
+
+  const std::string& name() const noexcept { return name_; }
+  /// The nominal rigid-body model of this arm (from the URDF, gravity in the base frame as
+  /// mounted in the scene). Controllers build their own copy from the same URDF and chain.
+  const RobotModel& model() const noexcept { return *model_; }
+  /// The chain spec a controller should load the URDF with (gravity as mounted).
+  const ChainSpec& chain() const noexcept { return model_->spec(); }
+  const std::string& urdf_path() const noexcept { return urdf_path_; }
+  const ArmPlant& plant() const noexcept { return plant_; }
+
+  // Ground truth, for scoring only.
+  /// True joint positions and velocities now.
+  JointVector TrueQ() const noexcept;
+  JointVector TrueDq() const noexcept;
+  /// Torque the drives applied during the last period (saturated, quantized, with noise) [N m].
+  const JointVector& AppliedTorque() const noexcept { return tau_applied_; }
+  /// Joint torques of all contact forces on this arm, averaged over the last period [N m].
+  const JointVector& TrueContactTorque() const noexcept { return tau_contact_; }
+  /// MuJoCo joint ids of the controlled joints, in model order.
+  const std::vector<int>& joint_ids() const noexcept { return joint_ids_; }
+
+ private:
+  friend class World;
+  SimArm() = default;
+  void Sample(const mjModel* m, const mjData* d) noexcept;
+  void ApplySubstep(const mjModel* m, mjData* d) noexcept;
+
+  std::string name_, urdf_path_;
+  const mjData* mj_data_ = nullptr;  // owned by the World
+  std::unique_ptr<RobotModel> model_;
+  ArmPlant plant_;
+  int dof_ = 0;
+  double period_ = 0.002;
+  std::vector<int> joint_ids_, qpos_adr_, dof_adr_;
+  JointVector q_meas_, tau_cmd_, tau_applied_, tau_limit_, tau_noise_now_, tau_contact_;
+  BackwardDifferenceVelocity velocity_;
+  JointVector dq_meas_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  bool holding_ = false;
+  std::uint64_t cycle_ = 0;
+  double t_ = 0.0;
+};
+
+class World {
+ public:
+  /// Loads the scene, generates each arm's MJCF from its URDF and plant, places the arms at
+  /// their initial poses. Throws ConfigError / ModelError naming the file and field.
+  explicit World(const SceneConfig& config);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// One control period: substeps of mj_step1, drive torques + plant friction, mj_step2.
+  /// Returns kFault if MuJoCo reported an unstable simulation (and resets it). Real-time safe
+  /// (MuJoCo does not allocate while stepping).
+  Status Step() noexcept;
+
+  double time() const noexcept { return data_->time; }
+  double control_period() const noexcept { return config_.control_period; }
+  int substeps() const noexcept { return substeps_; }
+  int arm_count() const noexcept { return static_cast<int>(arms_.size()); }
+  SimArm& arm(int i) noexcept { return *arms_[i]; }
+  /// The arm called `name`; throws ConfigError listing the arms if there is none.
+  SimArm& arm(const std::string& name);
+  const mjModel* model() const noexcept { return model_; }
+  mjData* data() noexcept { return data_; }
+  const mjData* data() const noexcept { return data_; }
+  /// Total count of MuJoCo warnings so far (instability, contact buffer full, ...).
+  int warning_count() const noexcept;
+  /// The generated MJCF fragment of each arm, by include name (for inspection and debugging).
+  const std::vector<std::pair<std::string, std::string>>& generated_mjcf() const noexcept {
+    return generated_;
+  }
+  /// The scene configuration this world was built from.
+  const SceneConfig& config() const noexcept { return config_; }
+
+ private:
+  void AccumulateContacts(double weight) noexcept;
+
+  SceneConfig config_;
+  mjModel* model_ = nullptr;
+  mjData* data_ = nullptr;
+  int substeps_ = 4;
+  std::vector<std::unique_ptr<SimArm>> arms_;
+  std::vector<std::pair<std::string, std::string>> generated_;
+  std::vector<mjtNum> efc_contact_, qfrc_contact_;
+};
+
+}  // namespace s4c::sim

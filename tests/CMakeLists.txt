@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+find_package(orocos_kdl REQUIRED)
+include(GoogleTest)
+
+# Cross-check helpers: KDL chains built from urdfdom only, random serial URDFs.
+add_library(s4c_test_support STATIC support/kdl_chain.cc support/random_urdf.cc)
+target_include_directories(s4c_test_support PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS}
+                           ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(s4c_test_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
+                      Eigen3::Eigen s4c::controller)
+
+# Every *_test.cc below this folder is one test program.
+file(GLOB_RECURSE S4C_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(source ${S4C_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE s4c::scenarios s4c_test_support GTest::gtest_main
+                        s4c_warnings)
+  target_compile_definitions(${name} PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}"
+                             S4C_S4C_BINARY="$<TARGET_FILE:s4c>")
+  add_dependencies(${name} s4c)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()

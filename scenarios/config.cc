@@ -205,7 +205,11 @@ sim::SceneConfig LoadScene(const std::string& path) {
     setup.plant = LoadPlant(plant_path, setup.name, model.dof());
     scene.arms.push_back(std::move(setup));
   }
-  scene.Validate();
+  try {
+    scene.Validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
   return scene;
 }
 

@@ -90,11 +90,12 @@ Eigen::Matrix3d AlignZ(const Eigen::Vector3d& axis) {
 class CaptureLog : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
       if (!text_.empty()) text_ += "; ";
       text_ += text;
     }
   }
+  /// Errors urdfdom reported, "; "-separated.
   const std::string& text() const { return text_; }
 
  private:
@@ -173,6 +174,9 @@ std::shared_ptr<urdf::ModelInterface> ParseUrdfString(const std::string& xml,
   }
   if (!urdf)
     throw ModelError(source + ": not a valid URDF" + (why.empty() ? "" : " (" + why + ")"));
+  // urdfdom logs some errors (a bad number in <inertial>, <visual> or <collision>) and still
+  // returns a model with that element dropped or zeroed; refuse those too.
+  if (!why.empty()) throw ModelError(source + ": invalid URDF element (" + why + ")");
   return urdf;
 }
 

@@ -57,14 +57,16 @@ Status JointPid::Step(const JointVector& ref, const JointVector& fb, JointVector
   if (ref.size() != n || fb.size() != n) return Status::kBadSize;
   if (!ref.allFinite() || !fb.allFinite()) return Status::kNotFinite;
   const JointVector e = ref - fb;
-  if (!primed_) {
+  const bool first = !primed_;
+  if (first) {
     e_prev_ = e;
     primed_ = true;
   }
   Status status = Status::kOk;
   for (int i = 0; i < n; ++i) {
     const double I_lim = gains_.integrator_limit(i);
-    integral_(i) = std::fmax(-I_lim, std::fmin(I_lim, integral_(i) + gains_.ki(i) * T_ * e_prev_(i)));
+    if (!first)
+      integral_(i) = std::fmax(-I_lim, std::fmin(I_lim, integral_(i) + gains_.ki(i) * T_ * e_prev_(i)));
     const double v = gains_.kp(i) * e(i) + integral_(i) + gains_.kd(i) * (e(i) - e_prev_(i)) / T_;
     const double lim = gains_.output_limit(i);
     if (std::fabs(v) > lim) status = Status::kLimit;

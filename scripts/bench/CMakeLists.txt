@@ -2,3 +2,9 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_lockstep bench_lockstep.cc)
 target_link_libraries(bench_lockstep PRIVATE s4c::scenarios benchmark::benchmark s4c_warnings)
+
+find_package(orocos_kdl REQUIRED)
+add_executable(bench_dynamics bench_dynamics.cc ${PROJECT_SOURCE_DIR}/tests/support/kdl_chain.cc)
+target_include_directories(bench_dynamics PRIVATE ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(bench_dynamics PRIVATE s4c::scenarios benchmark::benchmark ${orocos_kdl_LIBRARIES}
+                      ${urdfdom_LIBRARIES} s4c_warnings)

@@ -266,10 +266,32 @@ TEST(UrdfErrors, NanInJointOriginText) {
 }
 
 TEST(UrdfErrors, NanInInertiaText) {
-  // As above: urdfdom refuses "nan" in <inertia> at parse time.
+  // urdfdom 3.0 logs "inertia element ixx is not a valid double", zeroes the whole <inertial>
+  // and still returns a model; s4c refuses on urdfdom's logged error, which names the link.
   const std::string message = FromString(
       Urdf({{"L1_INERTIA", R"(ixx="nan" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.01")"}}));
   EXPECT_THAT(message, HasSubstr(kSource));
+  EXPECT_THAT(message, HasSubstr("link1"));
+}
+
+TEST(UrdfErrors, NanInInertiaTextMessageSaysWhy) {
+  const std::string message = FromString(
+      Urdf({{"L1_INERTIA", R"(ixx="nan" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.01")"}}));
+  EXPECT_THAT(message, HasSubstr("ixx"));
+}
+
+TEST(UrdfErrors, UrdfdomErrorInCollisionIsNotSwallowed) {
+  const std::string collision = R"(
+  <link name="bumper">
+    <collision><geometry><box size="nan 0.1 0.1"/></geometry></collision>
+  </link>
+  <joint name="bumper_joint" type="fixed">
+    <parent link="link2"/>
+    <child link="bumper"/>
+  </joint>)";
+  const std::string message = FromString(Urdf({{"EXTRA", collision}}));
+  EXPECT_THAT(message, HasSubstr(kSource));
+  EXPECT_THAT(message, HasSubstr("bumper"));
 }
 
 TEST(UrdfErrors, NanInJointOriginValue) {

@@ -1,0 +1,130 @@
+// The s4c command line, run as a user would run it.
+
+#include "controller/model/dynamics.h"
+#include "scenarios/config.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+namespace s4c {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+// Runs `s4c args`, capturing stdout and stderr together.
+Result S4c(const std::string& args) {
+  const std::string cmd = std::string(S4C_S4C_BINARY) + " " + args + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), &pclose);
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
+  const int status = pclose(pipe.release());
+  return {WEXITSTATUS(status), out};
+}
+
+std::string ModelFile(const std::string& rel) { return std::string(S4C_MODELS_DIR) + "/" + rel; }
+
+fs::path TempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("s4c_cli_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+TEST(Cli, HelpListsTheCommands) {
+  const Result r = S4c("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* word : {"model", "render", "run"}) EXPECT_NE(r.out.find(word), std::string::npos) << r.out;
+  const Result m = S4c("model --help");
+  for (const char* word : {"info", "id", "mjcf"}) EXPECT_NE(m.out.find(word), std::string::npos) << m.out;
+  const Result id = S4c("model id --help");
+  EXPECT_NE(id.out.find("--ddq"), std::string::npos) << id.out;
+}
+
+TEST(Cli, ModelInfoJsonDescribesTheFollower) {
+  const Result r = S4c("model info " + ModelFile("wam/follower.yaml") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["dof"], 4);
+  EXPECT_EQ(j["controlled_joints"].size(), 4u);
+  EXPECT_EQ(j["controlled_joints"][1]["name"], "wam_j2");
+  EXPECT_DOUBLE_EQ(j["controlled_joints"][1]["upper"].get<double>(), 2.0);
+  EXPECT_EQ(j["locked_joints"].size(), 3u);  // the wrist
+  // 10.7677 + 3.8749 + 1.8023 + 2.17266 + 0.35656 + 0.40916 + 0.07548 kg (wam7w.conf)
+  EXPECT_NEAR(j["moving_mass_kg"].get<double>(), 19.4588, 1e-3);
+}
+
+TEST(Cli, ModelIdMatchesTheLibraryAndReadsBareUrdfs) {
+  const std::string q = "0.1,-0.4,0.3,1.2", dq = "0.5,-0.2,0.1,0.3", ddq = "1,2,-1,0.5";
+  const Result r = S4c("model id " + ModelFile("wam/leader.yaml") + " --q " + q + " --dq " + dq +
+                       " --ddq " + ddq + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const scenarios::ArmFile arm = scenarios::LoadArmFile(ModelFile("wam/leader.yaml"));
+  const RobotModel model = RobotModel::FromUrdfFile(arm.urdf_path, arm.chain);
+  DynamicsWorkspace ws(model);
+  JointVector tau;
+  InverseDynamics(model, ws, scenarios::ParseVector(q, "q"), scenarios::ParseVector(dq, "dq"),
+                  scenarios::ParseVector(ddq, "ddq"), &tau);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(j["tau"][k].get<double>(), tau(k), 1e-9);
+  // A bare URDF with a side branch needs --tip; with it, all seven joints are controlled.
+  const Result seven = S4c("model id " + ModelFile("wam/follower.urdf") + " --tip wam_tool --q 0,0,0,0,0,0,0");
+  EXPECT_EQ(seven.code, 0) << seven.out;
+  EXPECT_NE(seven.out.find("wam_j7"), std::string::npos);
+}
+
+TEST(Cli, BadInputNamesWhatIsWrong) {
+  Result r = S4c("model id " + ModelFile("wam/leader.yaml") + " --q 0,0,0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("expected 4 values"), std::string::npos) << r.out;
+  r = S4c("model info /nonexistent/arm.urdf");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("/nonexistent/arm.urdf"), std::string::npos) << r.out;
+  r = S4c("model info " + ModelFile("wam/leader.urdf") + " --tip no_such_link");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("no_such_link"), std::string::npos) << r.out;
+  r = S4c("render --camera no_such_camera --out /tmp/never.png");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("overview"), std::string::npos) << "should list the cameras: " << r.out;
+}
+
+TEST(Cli, RenderWritesAPng) {
+  const fs::path dir = TempDir("render");
+  const Result r = S4c("render --out " + (dir / "scene.png").string() + " --width 160 --height 120");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream png(dir / "scene.png", std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
+
+TEST(Cli, RunWritesLogsMetricsRendersAndAReport) {
+  const fs::path dir = TempDir("run");
+  const Result r = S4c("run --duration 1 --out " + dir.string() + " --width 160 --height 120");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"leader.csv", "follower.csv", "metrics.json", "report.md", "start.png", "end.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const auto metrics = nlohmann::json::parse(std::ifstream(dir / "metrics.json"));
+  EXPECT_NEAR(metrics["duration_s"].get<double>(), 1.0, 1e-9);
+  EXPECT_LT(metrics["arms"]["leader"]["max_hold_error_rad"][1].get<double>(), 1e-3);
+  // 500 cycles, plus the header line.
+  std::ifstream csv(dir / "follower.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 501);
+}
+
+}  // namespace
+}  // namespace s4c

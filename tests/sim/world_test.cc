@@ -1,0 +1,245 @@
+// The lockstep world and the simulated arms behind the backend seam.
+
+#include "scenarios/config.h"
+#include "scenarios/hold_run.h"
+#include "sim/offscreen_renderer.h"
+#include "sim/world.h"
+#include "tests/support/alloc_guard.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace s4c::sim {
+namespace {
+
+std::string ModelFile(const std::string& rel) { return std::string(S4C_MODELS_DIR) + "/" + rel; }
+
+SceneConfig DefaultScene() { return scenarios::LoadScene(ModelFile("scenes/teleop.yaml")); }
+
+// The scene with every plant effect switched off: the sim is then the URDF rigid body.
+SceneConfig IdealScene() {
+  SceneConfig scene = DefaultScene();
+  for (auto& arm : scene.arms) arm.plant = ArmPlant::Ideal(static_cast<int>(arm.q_initial.size()));
+  return scene;
+}
+
+TEST(World, BothArmsHoldHomeWithinOneMilliradianForTenSeconds) {
+  World world(DefaultScene());
+  const scenarios::HoldRunResult r = scenarios::RunHold(world, 10.0, nullptr);
+  EXPECT_NEAR(r.simulated_seconds, 10.0, 1e-9);
+  EXPECT_EQ(r.faults, 0);
+  EXPECT_EQ(r.warnings, 0);
+  ASSERT_EQ(r.max_error.size(), 2u);
+  for (const auto& e : r.max_error) EXPECT_LT(e.maxCoeff(), 1e-3) << e.transpose();
+}
+
+TEST(World, LockstepTiming) {
+  World world(DefaultScene());
+  EXPECT_EQ(world.substeps(), 4);
+  EXPECT_DOUBLE_EQ(world.model()->opt.timestep, 0.0005);
+  for (int i = 0; i < 10; ++i) world.Step();
+  EXPECT_NEAR(world.time(), 0.02, 1e-12);
+  ArmState s;
+  world.arm("leader").Read(&s);
+  EXPECT_NEAR(s.t, 0.02, 1e-12);
+  EXPECT_EQ(s.cycle, 10u);  // periods since the start
+}
+
+TEST(World, ArmsSitSideBySideWithoutTouching) {
+  World world(DefaultScene());
+  // Home and the arms stretched towards each other: no contact between them, and at home none
+  // with anything (the floor included).
+  EXPECT_EQ(world.data()->ncon, 0);
+  SceneConfig scene = DefaultScene();
+  scene.arms[0].q_initial << -M_PI / 2, M_PI / 2, 0, 0;  // leader reaching towards +x
+  scene.arms[1].q_initial << M_PI / 2, M_PI / 2, 0, 0;   // follower reaching towards -x
+  World reaching(scene);
+  const int leader_tool = mj_name2id(reaching.model(), mjOBJ_SITE, "leader/wam_tool");
+  const int follower_tool = mj_name2id(reaching.model(), mjOBJ_SITE, "follower/wam_tool");
+  ASSERT_GE(leader_tool, 0);
+  ASSERT_GE(follower_tool, 0);
+  const mjtNum* a = reaching.data()->site_xpos + 3 * leader_tool;
+  const mjtNum* b = reaching.data()->site_xpos + 3 * follower_tool;
+  EXPECT_GT(std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]), 0.2);
+}
+
+TEST(World, GravityInTheControllerModelMatchesTheMounting) {
+  World world(DefaultScene());
+  for (int i = 0; i < world.arm_count(); ++i)
+    EXPECT_LT((world.arm(i).model().gravity() - Eigen::Vector3d(0, 0, -9.81)).norm(), 1e-12);
+}
+
+TEST(SimArm, ReportsEncoderResolutionAndLibbarrettVelocity) {
+  SceneConfig scene = DefaultScene();
+  World world(scene);
+  SimArm& arm = world.arm("follower");
+  const JointVector res = arm.plant().encoder_resolution;
+  // Drive J1 at a constant torque and compare what the arm reports with the truth.
+  JointVector tau = JointVector::Zero(4);
+  ArmState s;
+  BackwardDifferenceVelocity reference(180.0, 0.002, 4);
+  arm.Read(&s);
+  reference.Reset(s.q);
+  for (int i = 0; i < 200; ++i) {
+    arm.Read(&s);
+    tau(0) = 8.0;
+    arm.Write(tau);
+    world.Step();
+    arm.Read(&s);
+    const JointVector q_true = arm.TrueQ();
+    for (int k = 0; k < 4; ++k) {
+      // Positions are whole encoder counts, within half a count of the truth.
+      EXPECT_NEAR(std::remainder(s.q(k), res(k)), 0.0, 1e-9 * res(k) + 1e-15);
+      EXPECT_LE(std::fabs(s.q(k) - q_true(k)), 0.5 * res(k) + 1e-12);
+    }
+    // Velocity: backward difference of the reported positions, 180 rad/s low-pass.
+    const JointVector expected = reference.Step(s.q);
+    EXPECT_LT((s.dq - expected).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  EXPECT_GT(s.dq(0), 0.1);  // it did move
+}
+
+TEST(SimArm, SaturatesAndQuantizesTorqueAsTheDrivesDo) {
+  World world(DefaultScene());
+  SimArm& arm = world.arm("leader");
+  const JointVector limit = arm.model().effort_limits();
+  const JointVector quantum = arm.plant().torque_resolution;
+  JointVector tau(4);
+  tau << 1000.0, -1000.0, 0.123456, 0.0;
+  EXPECT_EQ(arm.Write(tau), Status::kLimit);
+  world.Step();
+  ArmState s;
+  arm.Read(&s);
+  // The reported command is the saturated, quantized torque (J1 63 N m, J2 84 N m).
+  EXPECT_NEAR(s.tau_cmd(0), quantum(0) * std::nearbyint(limit(0) / quantum(0)), 1e-12);
+  EXPECT_NEAR(s.tau_cmd(1), -quantum(1) * std::nearbyint(limit(1) / quantum(1)), 1e-12);
+  EXPECT_NEAR(std::remainder(s.tau_cmd(2), quantum(2)), 0.0, 1e-12);
+  EXPECT_NEAR(s.tau_cmd(2), 0.123456, 0.5 * quantum(2));
+}
+
+TEST(SimArm, NonFiniteTorqueMakesTheArmHold) {
+  World world(DefaultScene());
+  SimArm& arm = world.arm("follower");
+  JointVector tau = JointVector::Zero(4);
+  tau(2) = std::nan("");
+  EXPECT_EQ(arm.Write(tau), Status::kNotFinite);
+  EXPECT_TRUE(arm.holding());
+  ArmState s;
+  EXPECT_EQ(arm.Read(&s), Status::kFault);
+  EXPECT_EQ(arm.Write(JointVector::Zero(3)), Status::kBadSize);
+  // Holding: zero drive torque plus damping; the arm sags under gravity but slowly.
+  for (int i = 0; i < 50; ++i) world.Step();
+  EXPECT_LT(arm.TrueDq().cwiseAbs().maxCoeff(), 2.0);
+  arm.Resume();
+  EXPECT_FALSE(arm.holding());
+}
+
+TEST(SimArm, SeededNoiseRepeatsAndDiffersAcrossSeeds) {
+  auto run = [](std::uint64_t seed) {
+    SceneConfig scene = DefaultScene();
+    scene.seed = seed;
+    World world(scene);
+    scenarios::HoldControllers hold(world);
+    for (int i = 0; i < 500; ++i) hold.Cycle(nullptr);
+    return world.arm("leader").TrueQ();
+  };
+  const JointVector a = run(7), b = run(7), c = run(8);
+  EXPECT_EQ(a, b);
+  EXPECT_GT((a - c).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(SimArm, TrueContactTorqueIsTheContactForceThroughTheJacobian) {
+  // An ideal follower lowered onto the floor under a constant push: at rest, the contact
+  // torque balances drive torque against gravity, tau_contact = g(q) - tau_drive.
+  SceneConfig scene = IdealScene();
+  scene.arms[1].q_initial << 0.0, 1.5, 0.0, 1.2;  // reaching forward, forearm down, above the floor
+  World world(scene);
+  SimArm& arm = world.arm("follower");
+  DynamicsWorkspace ws(arm.model());
+  JointVector g, tau(4);
+  ArmState s;
+  // Gravity minus a downward push on J2 presses the forearm onto the floor.
+  for (int i = 0; i < 2500; ++i) {
+    arm.Read(&s);
+    GravityTorque(arm.model(), ws, arm.TrueQ(), &g);
+    tau = g;
+    tau(1) += 6.0;  // J2 pushes the arm down (gravity acts towards +J2 here)
+    for (int k : {0, 2, 3}) tau(k) = g(k) + 100.0 * (scene.arms[1].q_initial(k) - s.q(k)) - 10.0 * s.dq(k);
+    arm.Write(tau);
+    world.Step();
+    // The leader just holds still (ideal plant, exact gravity).
+    SimArm& leader = world.arm("leader");
+    DynamicsWorkspace wl(leader.model());
+    JointVector gl;
+    GravityTorque(leader.model(), wl, leader.TrueQ(), &gl);
+    leader.Write(gl);
+  }
+  const int tool = mj_name2id(world.model(), mjOBJ_SITE, "follower/wam_tool");
+  ASSERT_GT(world.data()->ncon, 0) << "the follower should rest on the floor; q " << arm.TrueQ().transpose() << " tool z " << world.data()->site_xpos[3 * tool + 2];
+  EXPECT_LT(arm.TrueDq().cwiseAbs().maxCoeff(), 1e-3);
+  GravityTorque(arm.model(), ws, arm.TrueQ(), &g);
+  const JointVector expected = g - arm.AppliedTorque();
+  EXPECT_LT((arm.TrueContactTorque() - expected).cwiseAbs().maxCoeff(), 0.05)
+      << "contact " << arm.TrueContactTorque().transpose() << "\nexpected " << expected.transpose();
+  EXPECT_GT(arm.TrueContactTorque().cwiseAbs().maxCoeff(), 2.0);
+  // The leader touches nothing.
+  EXPECT_LT(world.arm("leader").TrueContactTorque().cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(World, FullHoldCycleAllocatesNothing) {
+  World world(DefaultScene());
+  scenarios::HoldControllers hold(world);
+  std::vector<ArmRecorder> recorders;
+  for (int i = 0; i < world.arm_count(); ++i) recorders.emplace_back(world.arm(i).name(), 4, 1000);
+  for (int i = 0; i < 10; ++i) hold.Cycle(&recorders);  // warm up
+  long allocations = 0;
+  {
+    testing::NoAllocScope guard;
+    for (int i = 0; i < 500; ++i) hold.Cycle(&recorders);
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(recorders[0].size(), 510u);
+}
+
+TEST(World, BadSceneInputIsRefusedWithTheFileNamed) {
+  SceneConfig scene = DefaultScene();
+  scene.timestep = 0.0007;
+  EXPECT_THROW(World{scene}, ConfigError);
+  scene = DefaultScene();
+  scene.arms[0].include_file = "nowhere.xml";
+  try {
+    World w(scene);
+    FAIL() << "a scene whose include has no generated arm must be refused";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("teleop.xml"), std::string::npos) << e.what();
+  }
+  scene = DefaultScene();
+  scene.arms[1].q_initial.resize(3);
+  EXPECT_THROW(World{scene}, ConfigError);
+}
+
+TEST(Renderer, OverviewShowsBothArms) {
+  World world(DefaultScene());
+  OffscreenRenderer renderer(world.model(), 320, 240);
+  const Image image = renderer.Render(world.data(), "overview");
+  ASSERT_EQ(image.rgb.size(), 320u * 240u * 3u);
+  // Pixels close to each arm's shell colour (lit, so allow for shading): orange leader, blue
+  // follower. Either missing means the arm is not in the picture.
+  long orange = 0, blue = 0, distinct = 0;
+  unsigned char first[3] = {image.rgb[0], image.rgb[1], image.rgb[2]};
+  for (size_t p = 0; p < image.rgb.size(); p += 3) {
+    const int r = image.rgb[p], g = image.rgb[p + 1], b = image.rgb[p + 2];
+    if (r > 120 && r > g + 40 && g > b + 20) ++orange;
+    if (b > 100 && b > r + 50 && b > g + 15) ++blue;
+    if (r != first[0] || g != first[1] || b != first[2]) ++distinct;
+  }
+  EXPECT_GT(orange, 200);
+  EXPECT_GT(blue, 200);
+  EXPECT_GT(distinct, 320 * 240 / 2);  // not blank
+  EXPECT_THROW(renderer.Render(world.data(), "no_such_camera"), Error);
+}
+
+}  // namespace
+}  // namespace s4c::sim

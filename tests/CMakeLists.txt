@@ -21,3 +21,12 @@ foreach(source ${S4C_TEST_SOURCES})
   add_dependencies(${name} s4c)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The URDFs are generated: fail if they and their generator drift apart.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME UrdfProvenance.CommittedUrdfsMatchTheirGenerator
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE}
+                   -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/urdf_provenance
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_urdf_provenance.cmake)
+endif()

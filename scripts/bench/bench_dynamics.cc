@@ -8,6 +8,7 @@
 #include "scenarios/config.h"
 #include "sim/mjcf_from_urdf.h"
 #include "tests/support/kdl_chain.h"
+#include "tests/support/mujoco_strings.h"
 
 #include <benchmark/benchmark.h>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
@@ -106,17 +107,10 @@ void MujocoInverse(benchmark::State& state, Arm (*make)()) {
   const std::string scene =
       "<mujoco><compiler angle=\"radian\" inertiafromgeom=\"false\"/><option><flag contact=\"disable\"/></option>"
       "<worldbody><include file=\"arm.xml\"/></worldbody></mujoco>";
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  for (const auto& [name, text] : {std::pair<std::string, std::string>{"scene.xml", scene}, {"arm.xml", xml}}) {
-    mj_makeEmptyFileVFS(&vfs, name.c_str(), static_cast<int>(text.size()));
-    std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, name.c_str())], text.data(), text.size());
-  }
-  char error[500];
-  mjModel* m = mj_loadXML("scene.xml", &vfs, error, sizeof(error));
-  mj_deleteVFS(&vfs);
+  std::string error;
+  mjModel* m = s4c::testing::LoadMjcfStrings({{"scene.xml", scene}, {"arm.xml", xml}}, "scene.xml", &error);
   if (!m) {
-    state.SkipWithError(error);
+    state.SkipWithError(error.c_str());
     return;
   }
   mjData* d = mj_makeData(m);

@@ -8,6 +8,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/error_message.h"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -306,18 +308,7 @@ TEST(JointPid, NonFiniteInputGivesNotFiniteAndZeroOutput) {
   EXPECT_EQ(u(1), 0.0);
 }
 
-std::string ConfigErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected s4c::ConfigError, got: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected s4c::ConfigError, nothing was thrown";
-  return {};
-}
+std::string ConfigErrorOf(const std::function<void()>& f) { return testing::ErrorMessage<ConfigError>(f); }
 
 TEST(PidGains, ValidateNamesTheBadField) {
   const PidGains good = Gains(Vec({10, 20}), Vec({1, 1}), Vec({1, 1}));

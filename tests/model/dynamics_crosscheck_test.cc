@@ -7,6 +7,7 @@
 #include "scenarios/config.h"
 #include "sim/mjcf_from_urdf.h"
 #include "tests/support/kdl_chain.h"
+#include "tests/support/mujoco_strings.h"
 #include "tests/support/random_urdf.h"
 
 #include <gtest/gtest.h>
@@ -124,15 +125,8 @@ class MujocoArm {
         "<mujoco><compiler angle=\"radian\" inertiafromgeom=\"false\"/>"
         "<option gravity=\"0 0 -9.81\"><flag contact=\"disable\" limit=\"disable\"/></option>"
         "<worldbody><include file=\"arm.xml\"/></worldbody></mujoco>";
-    mjVFS vfs;
-    mj_defaultVFS(&vfs);
-    for (const auto& [name, text] : {std::pair<std::string, std::string>{"scene.xml", scene}, {"arm.xml", arm}}) {
-      mj_makeEmptyFileVFS(&vfs, name.c_str(), static_cast<int>(text.size()));
-      std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, name.c_str())], text.data(), text.size());
-    }
-    char error[1000] = "";
-    m_ = mj_loadXML("scene.xml", &vfs, error, sizeof(error));
-    mj_deleteVFS(&vfs);
+    std::string error;
+    m_ = testing::LoadMjcfStrings({{"scene.xml", scene}, {"arm.xml", arm}}, "scene.xml", &error);
     if (!m_) ADD_FAILURE() << "MuJoCo: " << error << "\n" << arm;
     d_ = m_ ? mj_makeData(m_) : nullptr;
     for (const auto& j : model.joints()) {

@@ -12,6 +12,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/support/error_message.h"
 #include <urdf_model/model.h>
 
 #include <Eigen/Geometry>
@@ -103,20 +105,7 @@ ChainSpec Spec() {
   return spec;
 }
 
-// The message of the ModelError that `load` throws; fails the test if it throws anything else
-// or nothing.
-std::string ModelErrorOf(const std::function<void()>& load) {
-  try {
-    load();
-  } catch (const ModelError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected s4c::ModelError, got another exception: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected s4c::ModelError, nothing was thrown";
-  return {};
-}
+std::string ModelErrorOf(const std::function<void()>& f) { return testing::ErrorMessage<ModelError>(f); }
 
 std::string FromString(const std::string& xml, const ChainSpec& spec = Spec()) {
   return ModelErrorOf([&] { RobotModel::FromUrdfString(xml, spec, kSource); });

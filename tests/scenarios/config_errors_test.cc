@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/error_message.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -53,18 +55,7 @@ class ScratchDir {
   std::string path_;
 };
 
-std::string ConfigErrorOf(const std::function<void()>& load) {
-  try {
-    load();
-  } catch (const ConfigError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected s4c::ConfigError, got another exception: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected s4c::ConfigError, nothing was thrown";
-  return {};
-}
+std::string ConfigErrorOf(const std::function<void()>& f) { return testing::ErrorMessage<ConfigError>(f); }
 
 // Joins lines, dropping any that start with one of `drop` and replacing those that start with
 // a key in `replace` (the whole line).

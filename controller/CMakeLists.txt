@@ -5,6 +5,8 @@ add_library(s4c_controller
   estimation/filters.cc
   teleop/joint_pid.cc
   teleop/joint_hold.cc
+  ident/regressor.cc
+  ident/base_parameters.cc
 )
 add_library(s4c::controller ALIAS s4c_controller)
 target_include_directories(s4c_controller PUBLIC ${PROJECT_SOURCE_DIR})

@@ -78,9 +78,13 @@ Status PointJacobian(const RobotModel& model, const DynamicsWorkspace& ws, int l
   return J->allFinite() ? Status::kOk : Status::kNotFinite;
 }
 
-Status Rnea(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
-            const JointVector& dq, const JointVector& ddq, const Eigen::Vector3d& gravity,
-            JointVector* tau) noexcept {
+namespace {
+
+// `inertia(k)` gives body k's inertia: the model's own, or identified parameters.
+template <typename Inertia>
+Status RneaWith(const RobotModel& model, const Inertia& inertia, DynamicsWorkspace& ws,
+                const JointVector& q, const JointVector& dq, const JointVector& ddq,
+                const Eigen::Vector3d& gravity, JointVector* tau) noexcept {
   if (!SizesOk(model, ws, q) || dq.size() != q.size() || ddq.size() != q.size())
     return Status::kBadSize;
   if (!q.allFinite() || !dq.allFinite() || !ddq.allFinite() || !gravity.allFinite())
@@ -107,7 +111,7 @@ Status Rnea(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q
       // a_k = R^T a_origin + 2 w_k x (dq e_z) + ddq e_z.
       a += Eigen::Vector3d(2.0 * w.y() * dq(k), -2.0 * w.x() * dq(k), ddq(k));
     }
-    const BodyInertia& I = b.inertia;
+    const BodyInertia& I = inertia(k);
     ws.f[k] = I.mass * a + dw.cross(I.h) + w.cross(w.cross(I.h));
     ws.n[k] = I.I_O * dw + w.cross(I.I_O * w) + I.h.cross(a);
     ws.w[k] = w;
@@ -130,31 +134,16 @@ Status Rnea(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q
   return tau->allFinite() ? Status::kOk : Status::kNotFinite;
 }
 
-Status InverseDynamics(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
-                       const JointVector& dq, const JointVector& ddq, JointVector* tau) noexcept {
-  const Status s = Rnea(model, ws, q, dq, ddq, model.gravity(), tau);
-  if (s != Status::kOk) return s;
-  const auto& joints = model.joints();
-  for (int k = 0; k < model.dof(); ++k) (*tau)(k) += joints[k].viscous_friction * dq(k);
-  return tau->allFinite() ? Status::kOk : Status::kNotFinite;
-}
-
-Status GravityTorque(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
-                     JointVector* tau) noexcept {
-  if (q.size() != model.dof()) return Status::kBadSize;
-  const JointVector zero = JointVector::Zero(model.dof());
-  return Rnea(model, ws, q, zero, zero, model.gravity(), tau);
-}
-
-Status MassMatrix(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
-                  JointMatrix* M) noexcept {
+template <typename Inertia>
+Status MassMatrixWith(const RobotModel& model, const Inertia& inertia, DynamicsWorkspace& ws,
+                      const JointVector& q, JointMatrix* M) noexcept {
   if (!SizesOk(model, ws, q)) return Status::kBadSize;
   if (!q.allFinite()) return Status::kNotFinite;
   const int n = model.dof();
   const auto& bodies = model.bodies();
   for (int k = 0; k < n; ++k) {
     Placement(bodies[k], q(k), &ws.R_PB[k], &ws.p_PB[k]);
-    ws.Ic[k] = bodies[k].inertia;
+    ws.Ic[k] = inertia(k);
   }
   // Composite inertias: each body plus everything beyond it, in its own frame.
   for (int k = n - 1; k > 0; --k) {
@@ -186,6 +175,79 @@ Status MassMatrix(const RobotModel& model, DynamicsWorkspace& ws, const JointVec
     }
   }
   return M->allFinite() ? Status::kOk : Status::kNotFinite;
+}
+
+struct ModelInertias {
+  const RobotModel& model;
+  const BodyInertia& operator()(int k) const noexcept { return model.bodies()[k].inertia; }
+};
+
+struct ParameterInertias {
+  const DynamicParameters& p;
+  const BodyInertia& operator()(int k) const noexcept { return p.body[k]; }
+};
+
+}  // namespace
+
+DynamicParameters DynamicParameters::Nominal(const RobotModel& model) {
+  DynamicParameters p;
+  for (int k = 0; k < model.dof(); ++k) p.body[k] = model.bodies()[k].inertia;
+  p.viscous = model.viscous_friction();
+  p.coulomb.setZero(model.dof());
+  p.offset.setZero(model.dof());
+  p.armature.setZero(model.dof());
+  return p;
+}
+
+Status Rnea(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
+            const JointVector& dq, const JointVector& ddq, const Eigen::Vector3d& gravity,
+            JointVector* tau) noexcept {
+  return RneaWith(model, ModelInertias{model}, ws, q, dq, ddq, gravity, tau);
+}
+
+Status InverseDynamics(const RobotModel& model, const DynamicParameters& p, DynamicsWorkspace& ws,
+                       const JointVector& q, const JointVector& dq, const JointVector& ddq,
+                       JointVector* tau) noexcept {
+  const int n = model.dof();
+  if (p.viscous.size() != n || p.coulomb.size() != n || p.offset.size() != n || p.armature.size() != n)
+    return Status::kBadSize;
+  const Status s = RneaWith(model, ParameterInertias{p}, ws, q, dq, ddq, model.gravity(), tau);
+  if (s != Status::kOk) return s;
+  for (int k = 0; k < n; ++k) {
+    const double sign = (dq(k) > 0) - (dq(k) < 0);
+    (*tau)(k) += p.viscous(k) * dq(k) + p.coulomb(k) * sign + p.offset(k) + p.armature(k) * ddq(k);
+  }
+  return tau->allFinite() ? Status::kOk : Status::kNotFinite;
+}
+
+Status MassMatrix(const RobotModel& model, const DynamicParameters& p, DynamicsWorkspace& ws,
+                  const JointVector& q, JointMatrix* M) noexcept {
+  if (p.armature.size() != model.dof()) return Status::kBadSize;
+  const Status s = MassMatrixWith(model, ParameterInertias{p}, ws, q, M);
+  if (s != Status::kOk) return s;
+  for (int k = 0; k < model.dof(); ++k) (*M)(k, k) += p.armature(k);
+  return Status::kOk;
+}
+
+Status InverseDynamics(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
+                       const JointVector& dq, const JointVector& ddq, JointVector* tau) noexcept {
+  const Status s = Rnea(model, ws, q, dq, ddq, model.gravity(), tau);
+  if (s != Status::kOk) return s;
+  const auto& joints = model.joints();
+  for (int k = 0; k < model.dof(); ++k) (*tau)(k) += joints[k].viscous_friction * dq(k);
+  return tau->allFinite() ? Status::kOk : Status::kNotFinite;
+}
+
+Status GravityTorque(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
+                     JointVector* tau) noexcept {
+  if (q.size() != model.dof()) return Status::kBadSize;
+  const JointVector zero = JointVector::Zero(model.dof());
+  return Rnea(model, ws, q, zero, zero, model.gravity(), tau);
+}
+
+Status MassMatrix(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
+                  JointMatrix* M) noexcept {
+  return MassMatrixWith(model, ModelInertias{model}, ws, q, M);
 }
 
 }  // namespace s4c

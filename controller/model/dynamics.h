@@ -32,6 +32,21 @@ class DynamicsWorkspace {
   int dof_;
 };
 
+/// The dynamic parameters of a model, separate from its kinematics so that identified values
+/// can replace the URDF's: per moving body its inertia (about the body origin, in the body
+/// frame; need not be physically valid, since the dynamics are linear in it), per joint the
+/// drive terms of the identification model. Fixed capacity: copies never allocate.
+struct DynamicParameters {
+  std::array<BodyInertia, kMaxDof> body;
+  JointVector viscous;   ///< F_v [N m s/rad]
+  JointVector coulomb;   ///< F_c [N m], torque F_c sign(dq)
+  JointVector offset;    ///< constant torque [N m]
+  JointVector armature;  ///< rotor inertia on the joint [kg m^2], torque I_a ddq
+
+  /// The URDF's inertias and viscous friction; no Coulomb, offset or armature.
+  static DynamicParameters Nominal(const RobotModel& model);
+};
+
 /// Forward kinematics: fills ws.R_WB, ws.p_WB for configuration q (size dof).
 Status ForwardKinematics(const RobotModel& model, DynamicsWorkspace& ws,
                          const JointVector& q) noexcept;
@@ -57,6 +72,17 @@ Status Rnea(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q
 /// viscous friction coefficients [N m].
 Status InverseDynamics(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
                        const JointVector& dq, const JointVector& ddq, JointVector* tau) noexcept;
+
+/// Inverse dynamics with `params` in place of the model's own:
+/// tau = M(q) ddq + b(q, dq) dq + g(q) + F_v dq + F_c sign(dq) + offset + I_a ddq  [N m].
+Status InverseDynamics(const RobotModel& model, const DynamicParameters& params,
+                       DynamicsWorkspace& ws, const JointVector& q, const JointVector& dq,
+                       const JointVector& ddq, JointVector* tau) noexcept;
+
+/// Mass matrix with `params`: M(q) + diag(I_a). Symmetric; positive definite only if the
+/// parameters are physically consistent.
+Status MassMatrix(const RobotModel& model, const DynamicParameters& params, DynamicsWorkspace& ws,
+                  const JointVector& q, JointMatrix* M) noexcept;
 
 /// Gravity torque g(q): the torque that holds the arm still at q [N m].
 Status GravityTorque(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,

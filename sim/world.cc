@@ -126,6 +126,7 @@ World::World(const SceneConfig& config) : config_(config) {
     arm.tau_applied_.setZero(n);
     arm.tau_noise_now_.setZero(n);
     arm.tau_contact_.setZero(n);
+    arm.ddq_true_.setZero(n);
     arm.tau_limit_ = arm.plant_.torque_limit;
     const JointVector effort = arm.model_->effort_limits();
     for (int k = 0; k < n; ++k) {
@@ -192,6 +193,9 @@ Status World::Step() noexcept {
     mj_step1(model_, data_);
     for (auto& arm : arms_) arm->ApplySubstep(model_, data_);
     mj_step2(model_, data_);
+    if (s == 0)
+      for (auto& arm : arms_)
+        for (int k = 0; k < arm->dof_; ++k) arm->ddq_true_(k) = data_->qacc[arm->dof_adr_[k]];
     AccumulateContacts(weight);
   }
   for (auto& arm : arms_) arm->Sample(model_, data_);

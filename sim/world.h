@@ -71,6 +71,9 @@ class SimArm final : public ArmBackend {
   /// True joint positions and velocities now.
   JointVector TrueQ() const noexcept;
   JointVector TrueDq() const noexcept;
+  /// True joint acceleration at the start of the last period (MuJoCo's qacc of its first
+  /// substep, with that period's torque applied) [rad/s^2].
+  const JointVector& TrueDdqAtPeriodStart() const noexcept { return ddq_true_; }
   /// Torque the drives applied during the last period (saturated, quantized, with noise) [N m].
   const JointVector& AppliedTorque() const noexcept { return tau_applied_; }
   /// Joint torques of all contact forces on this arm, averaged over the last period [N m].
@@ -91,7 +94,7 @@ class SimArm final : public ArmBackend {
   int dof_ = 0;
   double period_ = 0.002;
   std::vector<int> joint_ids_, qpos_adr_, dof_adr_;
-  JointVector q_meas_, tau_cmd_, tau_applied_, tau_limit_, tau_noise_now_, tau_contact_;
+  JointVector q_meas_, ddq_true_, tau_cmd_, tau_applied_, tau_limit_, tau_noise_now_, tau_contact_;
   BackwardDifferenceVelocity velocity_;
   JointVector dq_meas_;
   std::mt19937_64 rng_;

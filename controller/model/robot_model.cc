@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -407,6 +408,28 @@ int RobotModel::FindJoint(const std::string& name) const noexcept {
   for (size_t i = 0; i < joints_.size(); ++i)
     if (joints_[i].name == name) return static_cast<int>(i);
   return -1;
+}
+
+std::string RobotModel::KinematicFingerprint() const {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  auto mix = [&h](const void* data, size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  auto mix_number = [&mix](double v) {
+    const long long r = std::llround(v * 1e9);
+    mix(&r, sizeof(r));
+  };
+  for (int k = 0; k < dof(); ++k) {
+    mix(joints_[k].name.data(), joints_[k].name.size());
+    const int type = static_cast<int>(bodies_[k].type);
+    mix(&type, sizeof(type));
+    for (int i = 0; i < 9; ++i) mix_number(bodies_[k].R_PJ.data()[i]);
+    for (int i = 0; i < 3; ++i) mix_number(bodies_[k].p_PJ(i));
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 double RobotModel::moving_mass() const noexcept {

@@ -129,6 +129,10 @@ class RobotModel {
   /// Index of the tip link in links().
   int tip_link() const noexcept { return tip_link_; }
 
+  /// A hash (16 hex digits) of what the dynamics parameters are expressed in: the joint names
+  /// and types and every body frame's placement (to 1e-9). Identified parameters store it, so
+  /// they are never loaded into a model whose frames differ.
+  std::string KinematicFingerprint() const;
   /// Mass of all moving bodies [kg].
   double moving_mass() const noexcept;
   /// Nominal viscous friction coefficients, one per controlled joint [N m s/rad].

@@ -3,6 +3,9 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(s4c_scenarios
   config.cc
   hold_run.cc
+  identification.cc
+  identification_report.cc
+  parameter_file.cc
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios

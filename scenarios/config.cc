@@ -133,6 +133,20 @@ ArmFile LoadArmFile(const std::string& path) {
     throw ConfigError(path + ": " + e.what());
   }
   arm.home = Vector(Required(root, "home", path), path, "home", -1);
+  if (const YAML::Node e = root["excitation"]) {
+    const int n = static_cast<int>(arm.home.size());
+    ExcitationLimits l;
+    l.lower = Vector(Required(e, "lower", path, "excitation."), path, "excitation.lower", n);
+    l.upper = Vector(Required(e, "upper", path, "excitation."), path, "excitation.upper", n);
+    l.velocity = Vector(Required(e, "velocity", path, "excitation."), path, "excitation.velocity", n);
+    l.acceleration = Vector(Required(e, "acceleration", path, "excitation."), path, "excitation.acceleration", n);
+    try {
+      l.Validate(n);
+    } catch (const ConfigError& err) {
+      throw ConfigError(Where(path, e, "excitation") + ": " + err.what());
+    }
+    arm.excitation = l;
+  }
   return arm;
 }
 
@@ -197,6 +211,7 @@ sim::SceneConfig LoadScene(const std::string& path) {
     setup.urdf_path = file.urdf_path;
     setup.chain = file.chain;
     setup.include_file = String(Required(a, "include", path, ctx), path, ctx + "include");
+    setup.arm_file = file.path;
     const RobotModel model = RobotModel::FromUrdfFile(file.urdf_path, file.chain);
     if (file.home.size() != model.dof())
       throw ConfigError(file.path + ": home: expected " + std::to_string(model.dof()) +

@@ -3,10 +3,12 @@
 // scene files. Configure time only; every error names the file, the line, the field, and the
 // expected versus found value.
 
+#include "controller/ident/excitation.h"
 #include "controller/model/robot_model.h"
 #include "sim/plant.h"
 #include "sim/world.h"
 
+#include <optional>
 #include <string>
 
 namespace s4c::scenarios {
@@ -17,6 +19,8 @@ struct ArmFile {
   std::string urdf_path;  ///< resolved relative to the arm file
   ChainSpec chain;
   JointVector home;       ///< [rad], one per controlled joint
+  /// Where identification trajectories may go (optional section `excitation`).
+  std::optional<ExcitationLimits> excitation;
 };
 
 /// Reads an arm file. Throws ConfigError.

@@ -32,6 +32,7 @@ struct ArmSetup {
   ArmPlant plant;            ///< friction, armature, quantization, limits, noise
   JointVector q_initial;     ///< initial joint positions [rad]
   std::string include_file;  ///< the name the scene MJCF uses in <include file="..."/> for this arm
+  std::string arm_file;      ///< the arm file it came from (for messages), if any
 };
 
 struct SceneConfig {

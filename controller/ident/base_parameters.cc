@@ -73,8 +73,11 @@ BaseParameters ComputeBaseParameters(Regressor& regressor, int samples, unsigned
     for (size_t j = 0; j < b.dependent.size(); ++j) {
       const double k = b.K_d(i, j);
       if (k == 0.0) continue;
-      char buf[48];
-      std::snprintf(buf, sizeof(buf), " %c %.6g %s", k < 0 ? '-' : '+', std::fabs(k), names[b.dependent[j]].c_str());
+      char buf[64];
+      if (std::fabs(std::fabs(k) - 1.0) < 1e-12)
+        std::snprintf(buf, sizeof(buf), " %c %s", k < 0 ? '-' : '+', names[b.dependent[j]].c_str());
+      else
+        std::snprintf(buf, sizeof(buf), " %c %.6g %s", k < 0 ? '-' : '+', std::fabs(k), names[b.dependent[j]].c_str());
       s += buf;
     }
     b.names.push_back(s);

@@ -106,22 +106,32 @@ double ExcitationCondition(const FourierTrajectory& traj, Regressor& regressor, 
 
 namespace {
 
-// Scales the harmonics of `traj` about q0 by s.
-FourierTrajectory Scaled(const FourierTrajectory& t, double s) {
+// Scales the harmonics of `traj` about q0 by s (all joints, or only joint `joint`).
+FourierTrajectory Scaled(const FourierTrajectory& t, double s, int joint = -1) {
   FourierTrajectory r = t;
-  r.a *= s;
-  r.b *= s;
+  if (joint < 0) {
+    r.a *= s;
+    r.b *= s;
+  } else {
+    r.a.row(joint) *= s;
+    r.b.row(joint) *= s;
+  }
   return r;
 }
 
-// Largest s in (0, 1] (by bisection) keeping Scaled(t, s) inside the limits; 0 if none.
-double FeasibleScale(const FourierTrajectory& t, const ExcitationLimits& limits) {
-  if (LimitViolations(Scaled(t, 1.0), limits).maxCoeff() <= 0) return 1.0;
-  if (LimitViolations(Scaled(t, 0.0), limits).maxCoeff() > 0) return 0.0;
+// Largest s in [0, 1] (by bisection) keeping Scaled(t, s, joint) inside the limits: all
+// constraints, or only joint `joint`'s (each joint's limits involve its own coefficients only).
+double FeasibleScale(const FourierTrajectory& t, const ExcitationLimits& limits, int joint = -1) {
+  auto violation = [&](double s) {
+    const Eigen::VectorXd v = LimitViolations(Scaled(t, s, joint), limits);
+    return joint < 0 ? v.maxCoeff() : v.segment<4>(4 * joint).maxCoeff();
+  };
+  if (violation(1.0) <= 0) return 1.0;
+  if (violation(0.0) > 0) return 0.0;
   double lo = 0.0, hi = 1.0;
   for (int i = 0; i < 40; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (LimitViolations(Scaled(t, mid), limits).maxCoeff() <= 0 ? lo : hi) = mid;
+    (violation(mid) <= 0 ? lo : hi) = mid;
   }
   return lo;
 }
@@ -154,10 +164,14 @@ FourierTrajectory RandomTrajectory(const ExcitationLimits& limits, int harmonics
     for (int k = 1; k < per; ++k) x(i * per + k) = limits.velocity(i) * u(rng);
   }
   FourierTrajectory t = FourierTrajectory::FromFree(x, n, harmonics, w_f);
-  // q(0) differs from q0 by the cosine terms; scaling the harmonics keeps q0 as the centre.
-  const double s = FeasibleScale(t, limits);
-  if (s <= 0) throw ConfigError("random trajectory: the offset alone leaves the limits");
-  return Scaled(t, 0.9 * s);
+  // Each joint as large as its own limits allow (90 %), so that every joint is well excited;
+  // scaling the harmonics keeps q0 as the centre.
+  for (int i = 0; i < n; ++i) {
+    const double s = FeasibleScale(t, limits, i);
+    if (s <= 0) throw ConfigError("random trajectory: joint " + std::to_string(i + 1) + "'s offset leaves its limits");
+    t = Scaled(t, 0.9 * s, i);
+  }
+  return t;
 }
 
 ExcitationResult OptimizeExcitation(Regressor& regressor, const BaseParameters& base, const ExcitationLimits& limits,

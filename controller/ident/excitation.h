@@ -74,7 +74,7 @@ ExcitationResult OptimizeExcitation(Regressor& regressor, const BaseParameters& 
                                     const std::function<void(int, double)>& progress = {});
 
 /// A random trajectory of the same family inside `limits` (coefficients drawn uniformly,
-/// then scaled to 90 % of the largest feasible amplitude), for validation.
+/// then each joint scaled to 90 % of the largest amplitude its limits allow), for validation.
 FourierTrajectory RandomTrajectory(const ExcitationLimits& limits, int harmonics, double w_f, unsigned seed);
 
 }  // namespace s4c

@@ -80,9 +80,10 @@ Status PointJacobian(const RobotModel& model, const DynamicsWorkspace& ws, int l
 
 namespace {
 
-// `inertia(k)` gives body k's inertia: the model's own, or identified parameters.
-template <typename Inertia>
-Status RneaWith(const RobotModel& model, const Inertia& inertia, DynamicsWorkspace& ws,
+// `inertia(k)` gives body k's inertia (the model's own, or identified parameters);
+// `drive(k)` the joint's torque beyond the rigid body (friction, offset, armature).
+template <typename Inertia, typename Drive>
+Status RneaWith(const RobotModel& model, const Inertia& inertia, const Drive& drive, DynamicsWorkspace& ws,
                 const JointVector& q, const JointVector& dq, const JointVector& ddq,
                 const Eigen::Vector3d& gravity, JointVector* tau) noexcept {
   if (!SizesOk(model, ws, q) || dq.size() != q.size() || ddq.size() != q.size())
@@ -124,7 +125,7 @@ Status RneaWith(const RobotModel& model, const Inertia& inertia, DynamicsWorkspa
   // Backward pass: accumulate forces towards the base and project on the joint axes.
   tau->resize(n);
   for (int k = n - 1; k >= 0; --k) {
-    (*tau)(k) = bodies[k].type == JointType::kRevolute ? ws.n[k].z() : ws.f[k].z();
+    (*tau)(k) = (bodies[k].type == JointType::kRevolute ? ws.n[k].z() : ws.f[k].z()) + drive(k);
     if (k > 0) {
       const Eigen::Vector3d Rf = ws.R_PB[k] * ws.f[k];
       ws.f[k - 1] += Rf;
@@ -202,7 +203,7 @@ DynamicParameters DynamicParameters::Nominal(const RobotModel& model) {
 Status Rnea(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
             const JointVector& dq, const JointVector& ddq, const Eigen::Vector3d& gravity,
             JointVector* tau) noexcept {
-  return RneaWith(model, ModelInertias{model}, ws, q, dq, ddq, gravity, tau);
+  return RneaWith(model, ModelInertias{model}, [](int) { return 0.0; }, ws, q, dq, ddq, gravity, tau);
 }
 
 Status InverseDynamics(const RobotModel& model, const DynamicParameters& p, DynamicsWorkspace& ws,
@@ -211,13 +212,13 @@ Status InverseDynamics(const RobotModel& model, const DynamicParameters& p, Dyna
   const int n = model.dof();
   if (p.viscous.size() != n || p.coulomb.size() != n || p.offset.size() != n || p.armature.size() != n)
     return Status::kBadSize;
-  const Status s = RneaWith(model, ParameterInertias{p}, ws, q, dq, ddq, model.gravity(), tau);
-  if (s != Status::kOk) return s;
-  for (int k = 0; k < n; ++k) {
-    const double sign = (dq(k) > 0) - (dq(k) < 0);
-    (*tau)(k) += p.viscous(k) * dq(k) + p.coulomb(k) * sign + p.offset(k) + p.armature(k) * ddq(k);
-  }
-  return tau->allFinite() ? Status::kOk : Status::kNotFinite;
+  return RneaWith(
+      model, ParameterInertias{p},
+      [&](int k) {
+        const double sign = (dq(k) > 0) - (dq(k) < 0);
+        return p.viscous(k) * dq(k) + p.coulomb(k) * sign + p.offset(k) + p.armature(k) * ddq(k);
+      },
+      ws, q, dq, ddq, model.gravity(), tau);
 }
 
 Status MassMatrix(const RobotModel& model, const DynamicParameters& p, DynamicsWorkspace& ws,
@@ -231,11 +232,10 @@ Status MassMatrix(const RobotModel& model, const DynamicParameters& p, DynamicsW
 
 Status InverseDynamics(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,
                        const JointVector& dq, const JointVector& ddq, JointVector* tau) noexcept {
-  const Status s = Rnea(model, ws, q, dq, ddq, model.gravity(), tau);
-  if (s != Status::kOk) return s;
   const auto& joints = model.joints();
-  for (int k = 0; k < model.dof(); ++k) (*tau)(k) += joints[k].viscous_friction * dq(k);
-  return tau->allFinite() ? Status::kOk : Status::kNotFinite;
+  return RneaWith(
+      model, ModelInertias{model}, [&](int k) { return joints[k].viscous_friction * dq(k); }, ws, q, dq, ddq,
+      model.gravity(), tau);
 }
 
 Status GravityTorque(const RobotModel& model, DynamicsWorkspace& ws, const JointVector& q,

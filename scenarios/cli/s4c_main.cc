@@ -3,6 +3,8 @@
 #include "controller/model/dynamics.h"
 #include "scenarios/config.h"
 #include "scenarios/hold_run.h"
+#include "scenarios/identification_report.h"
+#include "scenarios/parameter_file.h"
 #include "sim/mjcf_from_urdf.h"
 #include "sim/offscreen_renderer.h"
 
@@ -10,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <urdf_model/model.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -225,6 +228,82 @@ int ModelMjcf(const ModelArgs& args, const std::string& prefix) {
   return 0;
 }
 
+int BaseParams(const ModelArgs& args, const std::string& terms, bool as_json) {
+  std::string urdf_path;
+  const RobotModel model = args.Load(&urdf_path);
+  Regressor regressor(model, ParseRegressorOptions(terms));
+  const BaseParameters base = ComputeBaseParameters(regressor);
+  if (as_json) {
+    json j;
+    j["model"] = model.name();
+    j["terms"] = regressor.options().ToString();
+    j["standard"] = regressor.cols();
+    j["count"] = base.count();
+    j["base_parameters"] = base.names;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%s, terms %s: %d base parameters of %d standard\n", model.name().c_str(),
+              regressor.options().ToString().c_str(), base.count(), regressor.cols());
+  std::printf("(standard parameters per joint k, in body k's frame: Lkxx..Lkzz inertia about the origin, "
+              "lkx..lkz first moment, mk mass, Fvk viscous%s%s%s)\n",
+              regressor.options().coulomb ? ", Fck Coulomb" : "", regressor.options().offset ? ", offk offset" : "",
+              regressor.options().armature ? ", Iak armature" : "");
+  for (int i = 0; i < base.count(); ++i) std::printf("  %2d  %s\n", i + 1, base.names[i].c_str());
+  return 0;
+}
+
+struct IdentifyArgs {
+  std::string arms = "both", terms = "viscous", out = "results/identify", params_dir = "";
+  double duration = 60, validation_duration = 24;
+  int validation = 5, max_evaluations = 4000;
+  double max_seconds = 45;
+  bool ideal = false, no_feasible = false;
+  std::string source = "measured";
+  unsigned seed = 1;
+};
+
+int Identify(const std::string& scene, const IdentifyArgs& a) {
+  std::vector<std::string> arms;
+  if (a.arms == "both")
+    arms = {"leader", "follower"};
+  else
+    arms = {a.arms};
+  const std::string params_dir = a.params_dir.empty() ? (fs::path(ModelsDir()) / "ident").string() : a.params_dir;
+  std::vector<IdentificationResult> results;
+  std::vector<std::string> files;
+  for (const auto& arm : arms) {
+    IdentificationConfig c;
+    c.scene = scene;
+    c.arm = arm;
+    c.regressor = ParseRegressorOptions(a.terms);
+    c.duration = a.duration;
+    c.validation_trajectories = a.validation;
+    c.validation_duration = a.validation_duration;
+    c.excitation.max_evaluations = a.max_evaluations;
+    c.excitation.max_seconds = a.max_seconds;
+    c.ideal_plant = a.ideal;
+    c.feasible = !a.no_feasible;
+    c.processing.source = a.source;
+    c.seed = a.seed;
+    const auto start = std::chrono::steady_clock::now();
+    results.push_back(RunIdentification(c, [&](const std::string& stage) {
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "[%s %6.1f s] %s\n", arm.c_str(), t, stage.c_str());
+    }));
+    const std::string file = (fs::path(params_dir) / (arm + ".yaml")).string();
+    WriteParameterFile(file, results.back());
+    files.push_back(file);
+  }
+  const std::string note = WriteIdentificationReport(a.out, results, files);
+  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+  std::printf("Table I, validation NRMSE per joint, mean (std) %% (OLS):\n%s", TableOne(results, false).c_str());
+  if (results[0].has_feasible) std::printf("feasible estimate:\n%s", TableOne(results, true).c_str());
+  for (const auto& f : files) std::printf("wrote %s\n", f.c_str());
+  std::printf("wrote %s/report.md\n", a.out.c_str());
+  return 0;
+}
+
 // --- scenes ---------------------------------------------------------------------------------
 
 struct SceneArgs {
@@ -362,7 +441,15 @@ int main(int argc, char** argv) {
   std::string prefix;
   mjcf->add_option("--prefix", prefix, "name prefix, e.g. leader/");
 
-  SceneArgs render_args, run_args;
+  CLI::App* base_params = model->add_subcommand("base-params", "count and names of the base parameters (Gautier's numerical method)");
+  ModelArgs base_args;
+  base_args.Add(base_params);
+  std::string terms = "viscous";
+  bool base_json = false;
+  base_params->add_option("--friction", terms, "drive terms: viscous[,coulomb][,offset][,armature]")->capture_default_str();
+  base_params->add_flag("--json", base_json, "print JSON");
+
+  SceneArgs render_args, run_args, identify_scene;
   CLI::App* render = app.add_subcommand("render", "render the scene off-screen (OSMesa) to a PNG");
   render_args.Add(render);
   std::string render_out = "scene.png", q_leader, q_follower;
@@ -378,11 +465,32 @@ int main(int argc, char** argv) {
   run->add_option("--duration", duration, "simulated seconds")->capture_default_str();
   run->add_option("--out", run_out, "output folder")->capture_default_str();
 
+  CLI::App* identify = app.add_subcommand(
+      "identify", "excite, log, estimate (OLS + feasible) and validate an arm's inverse dynamics in the sim");
+  IdentifyArgs ia;
+  identify->add_option("--scene", identify_scene.scene, "scene file")->capture_default_str();
+  identify->add_option("--arm", ia.arms, "leader, follower or both")->check(CLI::IsMember({"leader", "follower", "both"}))->capture_default_str();
+  identify->add_option("--friction", ia.terms, "model terms: viscous[,coulomb][,offset][,armature]")->capture_default_str();
+  identify->add_option("--duration", ia.duration, "excitation length [s]")->capture_default_str();
+  identify->add_option("--validation", ia.validation, "number of random validation trajectories")->capture_default_str();
+  identify->add_option("--validation-duration", ia.validation_duration, "length of each [s]")->capture_default_str();
+  identify->add_option("--max-evaluations", ia.max_evaluations, "excitation optimizer budget")->capture_default_str();
+  identify->add_option("--max-seconds", ia.max_seconds, "excitation optimizer time budget [s]")->capture_default_str();
+  identify->add_option("--source", ia.source, "measured (as a WAM logs) or truth (the sim's exact signals)")
+      ->check(CLI::IsMember({"measured", "truth"}))->capture_default_str();
+  identify->add_flag("--ideal-plant", ia.ideal, "rigid body + viscous friction only (no armature, dry friction, quantization, noise)");
+  identify->add_flag("--no-feasible", ia.no_feasible, "skip the physically feasible estimate");
+  identify->add_option("--seed", ia.seed, "seed of the plant noise and the trajectories")->capture_default_str();
+  identify->add_option("--out", ia.out, "report folder")->capture_default_str();
+  identify->add_option("--params-dir", ia.params_dir, "where to write <arm>.yaml (default: models/ident)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (info->parsed()) return ModelInfo(info_args, info_json);
     if (id->parsed()) return ModelId(id_args, q, dq, ddq, id_json);
     if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix);
+    if (base_params->parsed()) return BaseParams(base_args, terms, base_json);
+    if (identify->parsed()) return Identify(identify_scene.scene, ia);
     if (render->parsed()) return Render(render_args, render_out, q_leader, q_follower);
     if (run->parsed()) return Run(run_args, duration, run_out);
   } catch (const std::exception& e) {

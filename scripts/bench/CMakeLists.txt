@@ -8,3 +8,6 @@ add_executable(bench_dynamics bench_dynamics.cc ${PROJECT_SOURCE_DIR}/tests/supp
 target_include_directories(bench_dynamics PRIVATE ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(bench_dynamics PRIVATE s4c::scenarios benchmark::benchmark ${orocos_kdl_LIBRARIES}
                       ${urdfdom_LIBRARIES} s4c_warnings)
+
+add_executable(bench_identification bench_identification.cc)
+target_link_libraries(bench_identification PRIVATE s4c::scenarios benchmark::benchmark s4c_warnings)

@@ -188,6 +188,7 @@ TEST(SimArm, TrueContactTorqueIsTheContactForceThroughTheJacobian) {
 }
 
 TEST(World, FullHoldCycleAllocatesNothing) {
+  if (!testing::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   World world(DefaultScene());
   scenarios::HoldControllers hold(world);
   std::vector<ArmRecorder> recorders;

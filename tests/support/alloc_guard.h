@@ -2,15 +2,23 @@
 // Counts heap allocations made by *any* code in the process (our libraries, Eigen, MuJoCo,
 // libstdc++) while a NoAllocScope is alive, by interposing malloc/calloc/realloc. Stronger than
 // EIGEN_RUNTIME_NO_MALLOC, which only sees Eigen allocations in code compiled with it.
-// Include from exactly one translation unit of a test program.
+// Include from exactly one translation unit of a test program. Under AddressSanitizer, which
+// owns malloc itself, counting is off and kAllocationCounting is false (tests skip).
 
 #include <cstddef>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define S4C_COUNT_ALLOCATIONS 0
+#else
+#define S4C_COUNT_ALLOCATIONS 1
+#endif
 
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);
 extern "C" void* __libc_realloc(void*, std::size_t);
 
 namespace s4c::testing {
+inline constexpr bool kAllocationCounting = S4C_COUNT_ALLOCATIONS;
 inline thread_local bool g_counting_allocations = false;
 inline thread_local long g_allocations = 0;
 
@@ -26,6 +34,7 @@ class NoAllocScope {
 };
 }  // namespace s4c::testing
 
+#if S4C_COUNT_ALLOCATIONS
 extern "C" void* malloc(std::size_t n) {
   if (s4c::testing::g_counting_allocations) ++s4c::testing::g_allocations;
   return __libc_malloc(n);
@@ -38,3 +47,4 @@ extern "C" void* realloc(void* p, std::size_t n) {
   if (s4c::testing::g_counting_allocations) ++s4c::testing::g_allocations;
   return __libc_realloc(p, n);
 }
+#endif

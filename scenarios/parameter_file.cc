@@ -26,13 +26,15 @@ std::vector<double> ToStd(const JointVector& v) { return std::vector<double>(v.d
 }  // namespace
 
 void WriteParameterFile(const std::string& path, const IdentificationResult& r) {
+  // Relative to the file, so that a checkout can move.
+  const fs::path dir = fs::absolute(fs::path(path)).parent_path();
   YAML::Emitter out;
   out.SetDoublePrecision(12);
   out << YAML::Comment("Identified inverse-dynamics parameters, written by `s4c identify`. Do not edit by hand.");
   out << YAML::BeginMap;
   out << YAML::Key << "robot" << YAML::Value << r.robot;
   out << YAML::Key << "arm" << YAML::Value << r.arm;
-  out << YAML::Key << "urdf" << YAML::Value << r.urdf;
+  out << YAML::Key << "urdf" << YAML::Value << fs::relative(fs::absolute(r.urdf), dir).string();
   out << YAML::Key << "kinematic_fingerprint" << YAML::Value << r.fingerprint;
   out << YAML::Key << "terms" << YAML::Value << r.regressor_options.ToString();
   out << YAML::Key << "parameter_frame" << YAML::Value
@@ -72,7 +74,7 @@ void WriteParameterFile(const std::string& path, const IdentificationResult& r) 
   }
   out << YAML::EndSeq;
   out << YAML::EndMap;
-  fs::create_directories(fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path());
+  fs::create_directories(dir);
   std::ofstream f(path);
   if (!f) throw Error(path + ": cannot write the parameter file");
   f << out.c_str() << "\n";

@@ -271,3 +271,24 @@ TEST(IdentificationErrors, MissingParameterFileAndFieldsAreNamed) {
 
 }  // namespace
 }  // namespace s4c::scenarios
+
+namespace s4c::scenarios {
+namespace {
+
+TEST(ShippedParameters, LoadForTheirArmsWithBothEstimates) {
+  for (const char* arm : {"leader", "follower"}) {
+    const ArmFile file = LoadArmFile(ModelFile(std::string("wam/") + arm + ".yaml"));
+    const RobotModel model = RobotModel::FromUrdfFile(file.urdf_path, file.chain);
+    const ParameterFile p = LoadParameterFile(ModelFile(std::string("ident/") + arm + ".yaml"), model);
+    EXPECT_EQ(p.pi_b.size(), 26) << arm;
+    Regressor regressor(model, p.options);
+    DynamicsWorkspace ws(model);
+    JointVector q = file.home;
+    JointMatrix M;
+    EXPECT_EQ(MassMatrix(model, p.Parameters(regressor, Estimate::kFeasible), ws, q, &M), Status::kOk);
+    EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(M)).info(), Eigen::Success) << arm;
+  }
+}
+
+}  // namespace
+}  // namespace s4c::scenarios

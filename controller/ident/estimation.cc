@@ -50,6 +50,18 @@ OlsResult SolveOls(const Eigen::MatrixXd& W_b, const Eigen::VectorXd& tau) {
 
 namespace {
 
+// Pseudo-inertia [[tr(L)/2 1 - L, l], [l^T, m]] of a body's 10 inertial parameters.
+Eigen::Matrix4d PseudoInertia(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  Eigen::Matrix3d L;
+  L << v(0), v(1), v(2), v(1), v(3), v(4), v(2), v(4), v(5);
+  Eigen::Matrix4d J;
+  J.topLeftCorner<3, 3>() = 0.5 * L.trace() * Eigen::Matrix3d::Identity() - L;
+  J.block<3, 1>(0, 3) = v.segment<3>(6);
+  J.block<1, 3>(3, 0) = v.segment<3>(6).transpose();
+  J(3, 3) = v(9);
+  return J;
+}
+
 // Layout of theta: per joint 10 log-Cholesky entries, then one per drive term (friction and
 // armature by log, offset as is).
 struct Feasible {
@@ -91,14 +103,7 @@ struct Feasible {
     const int n = regressor.dof(), p = per();
     Eigen::VectorXd theta(n * p);
     for (int j = 0; j < n; ++j) {
-      const auto v = pi.segment<10>(j * p);
-      Eigen::Matrix3d L;
-      L << v(0), v(1), v(2), v(1), v(3), v(4), v(2), v(4), v(5);
-      Eigen::Matrix4d J;
-      J.topLeftCorner<3, 3>() = 0.5 * L.trace() * Eigen::Matrix3d::Identity() - L;
-      J.block<3, 1>(0, 3) = v.segment<3>(6);
-      J.block<1, 3>(3, 0) = v.segment<3>(6).transpose();
-      J(3, 3) = v(9);
+      const Eigen::Matrix4d J = PseudoInertia(pi.segment<10>(j * p));
       // J = U U^T with U upper: Cholesky of the reversed matrix.
       const Eigen::Matrix4d P = Eigen::Matrix4d::Identity().rowwise().reverse();
       const Eigen::LLT<Eigen::Matrix4d> llt(P * J * P);
@@ -186,14 +191,7 @@ Eigen::VectorXd PseudoInertiaMinEigenvalues(const Regressor& regressor, const Ei
   const int n = regressor.dof(), p = regressor.options().per_joint();
   Eigen::VectorXd out(n);
   for (int j = 0; j < n; ++j) {
-    const auto v = pi.segment<10>(j * p);
-    Eigen::Matrix3d L;
-    L << v(0), v(1), v(2), v(1), v(3), v(4), v(2), v(4), v(5);
-    Eigen::Matrix4d J;
-    J.topLeftCorner<3, 3>() = 0.5 * L.trace() * Eigen::Matrix3d::Identity() - L;
-    J.block<3, 1>(0, 3) = v.segment<3>(6);
-    J.block<1, 3>(3, 0) = v.segment<3>(6).transpose();
-    J(3, 3) = v(9);
+    const Eigen::Matrix4d J = PseudoInertia(pi.segment<10>(j * p));
     out(j) = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(J, Eigen::EigenvaluesOnly).eigenvalues()(0);
   }
   return out;

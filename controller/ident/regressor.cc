@@ -1,16 +1,12 @@
 #include "controller/ident/regressor.h"
 
+#include "controller/model/skew.h"
+
 #include <cmath>
 #include <sstream>
 
 namespace s4c {
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
 
 // L(v) with L(v) [Ixx Ixy Ixz Iyy Iyz Izz]^T = I v for the symmetric tensor I.
 Eigen::Matrix<double, 3, 6> InertiaMap(const Eigen::Vector3d& v) {

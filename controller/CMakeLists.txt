@@ -5,6 +5,10 @@ add_library(s4c_controller
   estimation/filters.cc
   teleop/joint_pid.cc
   teleop/joint_hold.cc
+  teleop/link.cc
+  teleop/supervisor.cc
+  teleop/arm_side.cc
+  estimation/external_torque.cc
   ident/regressor.cc
   ident/base_parameters.cc
   ident/signal.cc

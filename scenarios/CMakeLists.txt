@@ -6,6 +6,7 @@ add_library(s4c_scenarios
   identification.cc
   identification_report.cc
   parameter_file.cc
+  bilateral.cc
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios

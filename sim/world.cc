@@ -127,6 +127,7 @@ World::World(const SceneConfig& config) : config_(config) {
     arm.tau_noise_now_.setZero(n);
     arm.tau_contact_.setZero(n);
     arm.ddq_true_.setZero(n);
+    arm.tau_external_.setZero(n);
     arm.tau_limit_ = arm.plant_.torque_limit;
     const JointVector effort = arm.model_->effort_limits();
     for (int k = 0; k < n; ++k) {
@@ -156,6 +157,40 @@ SimArm& World::arm(const std::string& name) {
   std::string names;
   for (auto& a : arms_) names += (names.empty() ? "" : ", ") + a->name_;
   throw ConfigError("scene: no arm called '" + name + "' (arms: " + names + ")");
+}
+
+void World::SetPointForce(int slot, const std::string& arm_name, const std::string& link, const Eigen::Vector3d& p_L,
+                          const Eigen::Vector3d& F_W) {
+  if (slot < 0 || slot >= static_cast<int>(point_forces_.size()))
+    throw ConfigError("point force: slot " + std::to_string(slot) + " outside 0..7");
+  arm(arm_name);  // throws on an unknown arm
+  const std::string name = arm_name + "/" + link;
+  const int body = mj_name2id(model_, mjOBJ_BODY, name.c_str());
+  if (body < 0) throw ConfigError("point force: '" + name + "' is not a body of the scene");
+  point_forces_[slot] = {body, p_L, F_W};
+}
+
+void World::ClearPointForces() noexcept {
+  for (auto& f : point_forces_) f.body = -1;
+  for (int i = 0; i < 6 * model_->nbody; ++i) data_->xfrc_applied[i] = 0.0;
+}
+
+void World::ApplyPointForces() noexcept {
+  for (const auto& f : point_forces_)
+    if (f.body >= 0)
+      for (int i = 0; i < 6; ++i) data_->xfrc_applied[6 * f.body + i] = 0.0;
+  for (const auto& f : point_forces_) {
+    if (f.body < 0) continue;
+    // xfrc_applied is a force and a torque about the body's centre of mass, in world axes.
+    Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(data_->xmat + 9 * f.body);
+    const Eigen::Vector3d p_W = Eigen::Map<const Eigen::Vector3d>(data_->xpos + 3 * f.body) + R * f.p_B;
+    const Eigen::Vector3d com = Eigen::Map<const Eigen::Vector3d>(data_->xipos + 3 * f.body);
+    const Eigen::Vector3d torque = (p_W - com).cross(f.F_W);
+    for (int i = 0; i < 3; ++i) {
+      data_->xfrc_applied[6 * f.body + i] += f.F_W(i);
+      data_->xfrc_applied[6 * f.body + 3 + i] += torque(i);
+    }
+  }
 }
 
 int World::warning_count() const noexcept {
@@ -191,6 +226,7 @@ Status World::Step() noexcept {
   const double weight = 1.0 / substeps_;
   for (int s = 0; s < substeps_; ++s) {
     mj_step1(model_, data_);
+    ApplyPointForces();
     for (auto& arm : arms_) arm->ApplySubstep(model_, data_);
     mj_step2(model_, data_);
     if (s == 0)
@@ -211,11 +247,12 @@ void SimArm::ApplySubstep(const mjModel*, mjData* d) noexcept {
     const double v = d->qvel[dof_adr_[k]];
     const double drive = holding_ ? -plant_.hold_damping(k) * v
                                   : tau_cmd_(k) + tau_noise_now_(k) - plant_.offset(k);
+    const double outside = k < tau_external_.size() ? tau_external_(k) : 0.0;
     // Dry friction up to F_s is MuJoCo's frictionloss; sliding lowers it towards F_c.
     const double x = v / plant_.stribeck_velocity;
     const double sign = (v > 0) - (v < 0);
     const double relief = (plant_.stiction(k) - plant_.coulomb(k)) * (1.0 - std::exp(-x * x)) * sign;
-    d->qfrc_applied[dof_adr_[k]] = drive - plant_.viscous(k) * v + relief;
+    d->qfrc_applied[dof_adr_[k]] = drive + outside - plant_.viscous(k) * v + relief;
     tau_applied_(k) = drive;
   }
 }

@@ -17,6 +17,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <memory>
 #include <random>
 #include <string>
@@ -60,6 +61,10 @@ class SimArm final : public ArmBackend {
   bool holding() const noexcept override { return holding_; }
 
   const std::string& name() const noexcept { return name_; }
+  /// A torque on the joints from outside the arm, applied from the next period on (the
+  /// "operator" of the experiments, known exactly in the sim) [N m]. Real-time safe.
+  void SetExternalJointTorque(const JointVector& tau) noexcept { tau_external_ = tau; }
+  const JointVector& ExternalJointTorque() const noexcept { return tau_external_; }
   /// The nominal rigid-body model of this arm (from the URDF, gravity in the base frame as
   /// mounted in the scene). Controllers build their own copy from the same URDF and chain.
   const RobotModel& model() const noexcept { return *model_; }
@@ -95,7 +100,7 @@ class SimArm final : public ArmBackend {
   int dof_ = 0;
   double period_ = 0.002;
   std::vector<int> joint_ids_, qpos_adr_, dof_adr_;
-  JointVector q_meas_, ddq_true_, tau_cmd_, tau_applied_, tau_limit_, tau_noise_now_, tau_contact_;
+  JointVector q_meas_, ddq_true_, tau_external_, tau_cmd_, tau_applied_, tau_limit_, tau_noise_now_, tau_contact_;
   BackwardDifferenceVelocity velocity_;
   JointVector dq_meas_;
   std::mt19937_64 rng_;
@@ -129,6 +134,12 @@ class World {
   const mjModel* model() const noexcept { return model_; }
   mjData* data() noexcept { return data_; }
   const mjData* data() const noexcept { return data_; }
+  /// Applies force `F_W` [N, world frame] at point `p_L` [m] of link `link` of arm `arm`
+  /// (following the link as it moves) until cleared; slot 0..7. Throws ConfigError on an
+  /// unknown arm, link or slot.
+  void SetPointForce(int slot, const std::string& arm, const std::string& link, const Eigen::Vector3d& p_L,
+                     const Eigen::Vector3d& F_W);
+  void ClearPointForces() noexcept;
   /// Total count of MuJoCo warnings so far (instability, contact buffer full, ...).
   int warning_count() const noexcept;
   /// The generated MJCF fragment of each arm, by include name (for inspection and debugging).
@@ -140,6 +151,13 @@ class World {
 
  private:
   void AccumulateContacts(double weight) noexcept;
+  void ApplyPointForces() noexcept;
+
+  struct PointForce {
+    int body = -1;
+    Eigen::Vector3d p_B = Eigen::Vector3d::Zero(), F_W = Eigen::Vector3d::Zero();
+  };
+  std::array<PointForce, 8> point_forces_;
 
   SceneConfig config_;
   mjModel* model_ = nullptr;

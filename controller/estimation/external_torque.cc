@@ -1,0 +1,95 @@
+#include "controller/estimation/external_torque.h"
+
+#include <cmath>
+#include <string>
+
+namespace s4c {
+
+void AccelerationEstimatorConfig::Validate() const {
+  if (!(derivative_bandwidth > 0) || !(low_pass > 0))
+    throw ConfigError("acceleration estimator: derivative_bandwidth and low_pass must be > 0 rad/s");
+}
+
+AccelerationEstimator::AccelerationEstimator(const AccelerationEstimatorConfig& c, double period, int dof)
+    : derivative_((c.Validate(), c.derivative_bandwidth), 0.0, c.derivative_bandwidth, period, dof),
+      low_pass_(FirstOrderFilter::LowPass(c.low_pass, period, dof)) {}
+
+void AccelerationEstimator::Reset(const JointVector& dq) noexcept {
+  derivative_.Reset(dq);
+  low_pass_.Reset(JointVector::Zero(dq.size()));
+}
+
+const JointVector& AccelerationEstimator::Step(const JointVector& dq) noexcept {
+  return low_pass_.Step(derivative_.Step(dq));
+}
+
+void EstimatorConfig::Validate() const {
+  acceleration.Validate();
+  if (!(acceleration_scale >= 0) || acceleration_scale > 1)
+    throw ConfigError("estimator: acceleration_scale: expected 0..1, found " + std::to_string(acceleration_scale));
+  if (!(output_low_pass >= 0)) throw ConfigError("estimator: output_low_pass: expected >= 0 rad/s (0 disables)");
+  if (!(observer_gain > 0)) throw ConfigError("estimator: observer_gain: expected > 0 1/s");
+}
+
+ExternalTorqueEstimator::ExternalTorqueEstimator(const RobotModel& model, const DynamicParameters& params,
+                                                 const EstimatorConfig& config, double period)
+    : model_(model),
+      params_(params),
+      config_((config.Validate(), config)),
+      T_(period),
+      ws_(model),
+      acceleration_(config.acceleration, period, model.dof()),
+      output_(FirstOrderFilter::LowPass(config.output_low_pass > 0 ? config.output_low_pass : 1.0, period,
+                                        model.dof())),
+      filter_output_(config.output_low_pass > 0) {
+  const int n = model.dof();
+  for (JointVector* v : {&ddq_, &model_tau_, &raw_, &tau_ext_, &zero_, &p0_, &integral_, &r_, &bias_, &coriolis_})
+    v->setZero(n);
+  M_.setZero(n, n);
+  M_prev_.setZero(n, n);
+}
+
+void ExternalTorqueEstimator::Reset(const JointVector& q, const JointVector& dq) noexcept {
+  acceleration_.Reset(dq);
+  ddq_.setZero(model_.dof());
+  tau_ext_.setZero(model_.dof());
+  output_.Reset(tau_ext_);
+  MassMatrix(model_, params_, ws_, q, &M_);
+  M_prev_ = M_;
+  p0_ = M_ * dq;
+  integral_.setZero(model_.dof());
+  r_.setZero(model_.dof());
+  primed_ = true;
+}
+
+Status ExternalTorqueEstimator::Update(const JointVector& q, const JointVector& dq,
+                                       const JointVector& tau_cmd) noexcept {
+  const int n = model_.dof();
+  if (q.size() != n || dq.size() != n || tau_cmd.size() != n) return Status::kBadSize;
+  if (!q.allFinite() || !dq.allFinite() || !tau_cmd.allFinite()) return Status::kNotFinite;
+  if (!primed_) Reset(q, dq);
+  ddq_ = acceleration_.Step(dq);
+  Status s;
+  if (config_.kind == EstimatorKind::kInverseDynamics) {
+    // eq. 23: tau_ext = tau - Y_b(q, dq, alpha ddq) pi_b.
+    const JointVector scaled = config_.acceleration_scale * ddq_;
+    s = InverseDynamics(model_, params_, ws_, q, dq, scaled, &model_tau_);
+    if (s != Status::kOk) return s;
+    raw_ = tau_cmd - model_tau_;
+  } else {
+    // Momentum observer: dp/dt = tau_cmd - tau_ext + dM/dt dq - bias, bias = C dq + g + drive terms.
+    s = MassMatrix(model_, params_, ws_, q, &M_);
+    if (s != Status::kOk) return s;
+    s = InverseDynamics(model_, params_, ws_, q, dq, zero_, &bias_);
+    if (s != Status::kOk) return s;
+    coriolis_ = ((M_ - M_prev_) / T_) * dq;  // dM/dt dq by a backward difference
+    M_prev_ = M_;
+    integral_ += T_ * (tau_cmd + coriolis_ - bias_ + r_);
+    r_ = config_.observer_gain * (M_ * dq - p0_ - integral_);
+    raw_ = -r_;
+  }
+  tau_ext_ = filter_output_ ? output_.Step(raw_) : raw_;
+  return tau_ext_.allFinite() ? Status::kOk : Status::kNotFinite;
+}
+
+}  // namespace s4c

@@ -1,0 +1,143 @@
+#include "controller/teleop/arm_side.h"
+
+#include <cmath>
+
+namespace s4c {
+
+namespace {
+constexpr struct {
+  Architecture a;
+  const char* name;
+} kNames[] = {{Architecture::k2cGC, "2c-GC"},       {Architecture::k2cDC, "2c-DC"},
+              {Architecture::k4cGC, "4c-GC"},       {Architecture::k4cDC, "4c-DC"},
+              {Architecture::k2cGCFF, "2c-GC-FF"}, {Architecture::k2cGCLFB, "2c-GC-LFB"}};
+
+bool FourChannel(Architecture a) { return a == Architecture::k4cGC || a == Architecture::k4cDC; }
+bool DynamicsCompensated(Architecture a) { return a == Architecture::k2cDC || a == Architecture::k4cDC; }
+}  // namespace
+
+Architecture ParseArchitecture(const std::string& name) {
+  std::string names;
+  for (const auto& n : kNames) {
+    if (name == n.name) return n.a;
+    names += (names.empty() ? "" : ", ") + std::string(n.name);
+  }
+  throw ConfigError("controller: unknown architecture '" + name + "' (expected one of " + names + ")");
+}
+
+const char* ToString(Architecture a) noexcept {
+  for (const auto& n : kNames)
+    if (n.a == a) return n.name;
+  return "unknown";
+}
+
+void ArmSideConfig::Validate(int dof) const {
+  gains.Validate(dof);
+  if (!(force_gain >= 0) || force_gain > 1)
+    throw ConfigError("controller: force_gain (Cf): expected 0..1, found " + std::to_string(force_gain));
+  if (!(assist_gain >= 0) || assist_gain > 1)
+    throw ConfigError("controller: assist_gain (K): expected 0..1, found " + std::to_string(assist_gain));
+  if (!(link_timeout > 0)) throw ConfigError("controller: link_timeout: expected > 0 s");
+  estimator.Validate();
+  supervisor.Validate(dof);
+}
+
+ArmSide::ArmSide(const RobotModel& model, const DynamicParameters& params, const ArmSideConfig& config,
+                 double period)
+    : model_(model),
+      params_(params),
+      config_((config.Validate(model.dof()), config)),
+      period_(period),
+      ws_(model),
+      estimator_(model, params, config.estimator, period),
+      pid_(config.gains, period),
+      supervisor_(config.supervisor, model.dof()) {
+  const int n = model.dof();
+  for (JointVector* v : {&hold_q_, &base_, &u_, &tau_h_, &tau_e_, &zero_, &scaled_}) v->setZero(n);
+  other_.q.setZero(n);
+  other_.dq.setZero(n);
+  other_.ddq.setZero(n);
+  other_.tau_ext.setZero(n);
+}
+
+void ArmSide::Reset(const ArmState& s) noexcept {
+  estimator_.Reset(s.q, s.dq);
+  pid_.Reset();
+  supervisor_.Reset();
+  heard_ = linked_ = false;
+  hold_q_ = s.q;
+  sequence_ = 0;
+}
+
+Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* tau, Message* out) noexcept {
+  const int n = model_.dof();
+  tau->setZero(n);
+  Status status = supervisor_.CheckState(own);
+  if (status == Status::kOk) {
+    const Status e = estimator_.Update(own.q, own.dq, own.tau_cmd);
+    if (e != Status::kOk) {
+      supervisor_.Trip(Fault::kNonFiniteInput);
+      status = Status::kFault;
+    }
+  }
+  // The other side: take a fresh, complete, finite message; unlink after the timeout.
+  if (other && other->q.size() == n && other->dq.size() == n && other->ddq.size() == n &&
+      other->tau_ext.size() == n && other->q.allFinite() && other->dq.allFinite() && other->ddq.allFinite() &&
+      other->tau_ext.allFinite()) {
+    other_ = *other;
+    heard_ = true;
+    last_heard_ = own.t;
+  }
+  const bool was_linked = linked_;
+  linked_ = heard_ && own.t - last_heard_ <= config_.link_timeout + 1e-9;
+  if (was_linked && !linked_) hold_q_ = own.q;
+  if (!heard_) hold_q_ = own.q;
+
+  if (status == Status::kOk) {
+    const Architecture a = config_.architecture;
+    const bool leader = config_.role == Role::kLeader;
+    const JointVector& own_ext = estimator_.tau_ext();
+    if (linked_) {
+      tau_h_ = leader ? JointVector(-own_ext) : JointVector(-other_.tau_ext);
+      tau_e_ = leader ? other_.tau_ext : own_ext;
+    } else {
+      tau_h_.setZero(n);
+      tau_e_.setZero(n);
+    }
+    Status s;
+    if (linked_ && DynamicsCompensated(a)) {
+      const bool at_other = config_.feedforward_at == FeedForwardAt::kOtherArm;
+      const JointVector& q = at_other ? other_.q : own.q;
+      const JointVector& dq = at_other ? other_.dq : own.dq;
+      scaled_ = config_.estimator.acceleration_scale * (at_other ? other_.ddq : estimator_.ddq());
+      s = InverseDynamics(model_, params_, ws_, q, dq, scaled_, &base_);
+    } else {
+      s = InverseDynamics(model_, params_, ws_, own.q, zero_, zero_, &base_);  // g(q) = Y_b(q, 0, 0) pi_b
+    }
+    const Status p = pid_.Step(linked_ ? other_.q : hold_q_, own.q, &u_);
+    if (s != Status::kOk || (p != Status::kOk && p != Status::kLimit)) {
+      supervisor_.Trip(Fault::kNonFiniteOutput);
+      status = Status::kFault;
+    } else {
+      *tau = base_ + u_;
+      if (linked_) {
+        if (FourChannel(a)) *tau += leader ? JointVector(-config_.force_gain * tau_e_) : JointVector(config_.force_gain * tau_h_);
+        if (leader && a == Architecture::k2cGCFF) *tau += config_.assist_gain * tau_h_;
+        if (leader && a == Architecture::k2cGCLFB) *tau += config_.assist_gain * (tau_h_ - tau_e_);
+      }
+      const Status c = supervisor_.CheckTorque(tau);
+      status = c == Status::kFault ? Status::kFault : (!linked_ ? Status::kLinkLost : (c == Status::kLimit || p == Status::kLimit ? Status::kLimit : Status::kOk));
+    }
+  }
+  if (status == Status::kFault) tau->setZero(n);
+
+  out->sequence = ++sequence_;
+  out->t = own.t;
+  out->q = own.q;
+  out->dq = own.dq;
+  out->ddq = estimator_.ddq();
+  out->tau_ext = estimator_.tau_ext();
+  return status;
+}
+
+}  // namespace s4c

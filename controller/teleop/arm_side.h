@@ -1,0 +1,97 @@
+#pragma once
+// One side (leader or follower) of the bilateral system: reads its own ArmState and the latest
+// Message from the other side, estimates its acceleration and external torque, computes its
+// torque by one of the architectures below, runs the safety supervisor and produces its
+// outgoing Message. The two sides share nothing but messages.
+//
+// Notation of evaluation.md (eq. 25-27). ff(q, dq, ddq) = Y_b(q, dq, alpha ddq) pi_b is an arm's
+// identified inverse dynamics, g(q) = Y_b(q, 0, 0) pi_b its gravity part, Cp the Table II PID on
+// the position error, Cf the force gain. tau_h_hat = -(leader's estimate) is the operator's
+// torque, tau_e_hat = (follower's estimate) the environment's (external_torque.h):
+//
+//   name       leader torque                               follower torque
+//   2c-GC      g_l(q_l) + Cp (q_f - q_l)                   g_f(q_f) + Cp (q_l - q_f)
+//   2c-DC      ff_l(x_f) + Cp (q_f - q_l)                  ff_f(x_l) + Cp (q_l - q_f)
+//   4c-GC      2c-GC - Cf tau_e_hat                        2c-GC + Cf tau_h_hat
+//   4c-DC      2c-DC - Cf tau_e_hat          (eq. 26)      2c-DC + Cf tau_h_hat
+//   2c-GC-FF   2c-GC + K tau_h_hat    (Fahmi 2018)         as 2c-GC
+//   2c-GC-LFB  2c-GC + K (tau_h_hat - tau_e_hat) (Hashtrudi-Zaad & Salcudean 1999)  as 2c-GC
+//
+// x_f = (q_f, dq_f, ddq_f): eq. 26 evaluates each arm's model at the *other* arm's state (the
+// default); FeedForwardAt::kOwnArm evaluates it at the arm's own state, as the paper's group's code.
+// A side that has heard nothing for `link_timeout` unlinks and holds its position with
+// gravity compensation plus the PID, as the paper's system.
+
+#include "controller/estimation/external_torque.h"
+#include "controller/teleop/joint_pid.h"
+#include "controller/teleop/link.h"
+#include "controller/teleop/supervisor.h"
+
+#include <string>
+
+namespace s4c {
+
+enum class Role { kLeader, kFollower };
+enum class Architecture { k2cGC, k2cDC, k4cGC, k4cDC, k2cGCFF, k2cGCLFB };
+enum class FeedForwardAt { kOtherArm, kOwnArm };
+
+/// "2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB". Throws ConfigError listing the
+/// names on an unknown one.
+Architecture ParseArchitecture(const std::string& name);
+const char* ToString(Architecture a) noexcept;
+
+struct ArmSideConfig {
+  Role role = Role::kLeader;
+  Architecture architecture = Architecture::k4cDC;
+  PidGains gains = PidGains::PaperTableII();
+  double force_gain = 0.5;   ///< Cf of the four-channel architectures
+  double assist_gain = 0.75; ///< K of 2c-GC-FF and 2c-GC-LFB
+  FeedForwardAt feedforward_at = FeedForwardAt::kOtherArm;
+  EstimatorConfig estimator;
+  double link_timeout = 0.020;  ///< [s]
+  SupervisorConfig supervisor;
+  /// Throws ConfigError naming the field (gains of the wrong length or sign, Cf outside [0, 1],
+  /// non-positive timeout, ...).
+  void Validate(int dof) const;
+};
+
+class ArmSide {
+ public:
+  /// `model` and `params` (the identified parameters) must outlive the side.
+  ArmSide(const RobotModel& model, const DynamicParameters& params, const ArmSideConfig& config, double period);
+
+  /// One cycle. `other` is the message received this cycle, or null. Writes the torque to
+  /// apply (zero after a fault: the backend must hold) and the outgoing message. Returns kOk,
+  /// kLimit (saturated), kLinkLost (holding until the other side is heard again) or kFault.
+  /// Real-time safe: no allocation, no exceptions.
+  Status Update(const ArmState& own, const Message* other, JointVector* tau, Message* out) noexcept;
+
+  /// Restarts at `state`: estimators at rest, PID cleared, unlinked until heard from.
+  void Reset(const ArmState& state) noexcept;
+
+  const ArmSideConfig& config() const noexcept { return config_; }
+  /// This side's raw external-torque estimate (sign convention of external_torque.h).
+  const JointVector& tau_ext() const noexcept { return estimator_.tau_ext(); }
+  /// The operator's and the environment's torque estimates as this side sees them.
+  const JointVector& tau_h_hat() const noexcept { return tau_h_; }
+  const JointVector& tau_e_hat() const noexcept { return tau_e_; }
+  bool linked() const noexcept { return linked_; }
+  const SafetySupervisor& supervisor() const noexcept { return supervisor_; }
+
+ private:
+  const RobotModel& model_;
+  const DynamicParameters& params_;
+  ArmSideConfig config_;
+  double period_;
+  DynamicsWorkspace ws_;
+  ExternalTorqueEstimator estimator_;
+  JointPid pid_;
+  SafetySupervisor supervisor_;
+  Message other_;
+  bool heard_ = false, linked_ = false;
+  double last_heard_ = 0.0;
+  std::uint64_t sequence_ = 0;
+  JointVector hold_q_, base_, u_, tau_h_, tau_e_, zero_, scaled_;
+};
+
+}  // namespace s4c

@@ -1,0 +1,63 @@
+#pragma once
+// What the two arm sides exchange, and the in-process link between them.
+//
+// The two sides share nothing but Messages, so the same code runs in one process (sim) or two
+// (hardware, over UDP). The in-process link models a network: a fixed delay, seeded jitter and
+// seeded loss, with a fixed-capacity queue (no allocation after construction).
+
+#include "controller/common.h"
+
+#include <array>
+#include <cstdint>
+#include <random>
+
+namespace s4c {
+
+/// One side's state as sent to the other each cycle.
+struct Message {
+  std::uint64_t sequence = 0;  ///< increases by one per cycle of the sender
+  double t = 0.0;              ///< sender's measurement time [s]
+  JointVector q, dq;           ///< measured [rad, rad/s]
+  JointVector ddq;             ///< acceleration estimate [rad/s^2]
+  JointVector tau_ext;         ///< the sender's external-torque estimate (raw sign convention of
+                               ///< controller/estimation/external_torque.h) [N m]
+};
+
+struct LinkConfig {
+  int delay_cycles = 0;        ///< fixed one-way delay [control periods]
+  int jitter_cycles = 0;       ///< extra delay drawn uniformly from 0..jitter_cycles
+  double loss = 0.0;           ///< probability that a message is lost
+  std::uint64_t seed = 1;
+  /// Throws ConfigError on negative values, loss outside [0, 1), or a delay beyond the queue.
+  void Validate() const;
+};
+
+/// One direction of an in-process link. Send each cycle; Receive returns the newest message
+/// that has arrived by now (or none).
+class InProcessChannel {
+ public:
+  static constexpr int kCapacity = 64;  ///< cycles in flight at most (128 ms at 500 Hz)
+
+  explicit InProcessChannel(const LinkConfig& config);
+  /// Queues `m`, sent at cycle `now`. Real-time safe.
+  void Send(const Message& m, std::uint64_t now) noexcept;
+  /// The newest message delivered by cycle `now`, if any arrived since the last call, into
+  /// `out`; returns whether one did. Real-time safe.
+  bool Receive(std::uint64_t now, Message* out) noexcept;
+  std::uint64_t lost() const noexcept { return lost_; }
+
+ private:
+  struct Slot {
+    std::uint64_t arrival = 0;
+    bool used = false;
+    Message message;
+  };
+  LinkConfig config_;
+  std::array<Slot, kCapacity> slots_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::uint64_t last_delivered_ = 0, lost_ = 0;
+  bool delivered_any_ = false;
+};
+
+}  // namespace s4c

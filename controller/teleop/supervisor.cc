@@ -1,0 +1,99 @@
+#include "controller/teleop/supervisor.h"
+
+#include <cmath>
+#include <string>
+
+namespace s4c {
+
+void SupervisorConfig::Validate(int dof) const {
+  auto check = [dof](const JointVector& v, const char* name, bool positive) {
+    if (v.size() != dof)
+      throw ConfigError(std::string("supervisor: ") + name + ": expected " + std::to_string(dof) + " values, found " +
+                        std::to_string(v.size()));
+    for (int i = 0; i < dof; ++i)
+      if (std::isnan(v(i)) || (positive && !(v(i) > 0)))
+        throw ConfigError(std::string("supervisor: ") + name + "[" + std::to_string(i) + "]: expected a value > 0");
+  };
+  check(torque_limit, "torque_limit", true);
+  check(velocity_limit, "velocity_limit", true);
+  check(lower, "lower", false);
+  check(upper, "upper", false);
+  for (int i = 0; i < dof; ++i)
+    if (!(lower(i) < upper(i))) throw ConfigError("supervisor: lower must be below upper at joint " + std::to_string(i + 1));
+  if (!(position_margin >= 0)) throw ConfigError("supervisor: position_margin must be >= 0");
+}
+
+const char* ToString(Fault f) noexcept {
+  switch (f) {
+    case Fault::kNone:
+      return "none";
+    case Fault::kNonFiniteInput:
+      return "non-finite input";
+    case Fault::kNonFiniteOutput:
+      return "non-finite output";
+    case Fault::kPositionLimit:
+      return "position limit";
+    case Fault::kVelocityLimit:
+      return "velocity limit";
+    case Fault::kLinkLost:
+      return "link lost";
+  }
+  return "unknown";
+}
+
+SafetySupervisor::SafetySupervisor(const SupervisorConfig& config, int dof) : config_(config) { config.Validate(dof); }
+
+void SafetySupervisor::Trip(Fault f, int joint) noexcept {
+  if (fault_ != Fault::kNone) return;  // keep the first cause
+  fault_ = f;
+  fault_joint_ = joint;
+}
+
+void SafetySupervisor::Reset() noexcept {
+  fault_ = Fault::kNone;
+  fault_joint_ = -1;
+}
+
+Status SafetySupervisor::CheckState(const ArmState& s) noexcept {
+  const int n = static_cast<int>(config_.torque_limit.size());
+  if (s.q.size() != n || s.dq.size() != n || s.tau_cmd.size() != n) {
+    Trip(Fault::kNonFiniteInput);
+    return Status::kFault;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(s.q(i)) || !std::isfinite(s.dq(i)) || !std::isfinite(s.tau_cmd(i))) {
+      Trip(Fault::kNonFiniteInput, i);
+    } else if (s.q(i) < config_.lower(i) - config_.position_margin ||
+               s.q(i) > config_.upper(i) + config_.position_margin) {
+      Trip(Fault::kPositionLimit, i);
+    } else if (std::fabs(s.dq(i)) > config_.velocity_limit(i)) {
+      Trip(Fault::kVelocityLimit, i);
+    }
+  }
+  return faulted() ? Status::kFault : Status::kOk;
+}
+
+Status SafetySupervisor::CheckTorque(JointVector* tau) noexcept {
+  const int n = static_cast<int>(config_.torque_limit.size());
+  if (tau->size() != n) {
+    Trip(Fault::kNonFiniteOutput);
+    tau->setZero(n);
+    return Status::kFault;
+  }
+  if (!tau->allFinite()) Trip(Fault::kNonFiniteOutput);
+  if (faulted()) {
+    tau->setZero();
+    return Status::kFault;
+  }
+  Status s = Status::kOk;
+  for (int i = 0; i < n; ++i) {
+    const double lim = config_.torque_limit(i);
+    if (std::fabs((*tau)(i)) > lim) {
+      (*tau)(i) = std::copysign(lim, (*tau)(i));
+      s = Status::kLimit;
+    }
+  }
+  return s;
+}
+
+}  // namespace s4c

@@ -1,0 +1,48 @@
+#pragma once
+// The safety supervisor in the real-time step: finite checks on every input and output, joint
+// position and velocity guards, torque saturation. A fault latches: the side then commands
+// nothing and its backend holds the arm safely (sim: zero torque plus damping; hw: gravity
+// hold) until Reset.
+
+#include "controller/backend.h"
+
+namespace s4c {
+
+struct SupervisorConfig {
+  JointVector torque_limit;      ///< |tau| saturation [N m]
+  JointVector lower, upper;      ///< position guard [rad]: beyond it the step faults
+  JointVector velocity_limit;    ///< |dq| guard [rad/s]: beyond it the step faults
+  double position_margin = 0.05; ///< the guard sits this far outside the joint limits [rad]
+  /// Throws ConfigError naming the field on a size mismatch or a non-positive limit.
+  void Validate(int dof) const;
+};
+
+enum class Fault : std::uint8_t { kNone, kNonFiniteInput, kNonFiniteOutput, kPositionLimit, kVelocityLimit, kLinkLost };
+
+/// Name of a fault for reports. Real-time safe (returns a literal).
+const char* ToString(Fault f) noexcept;
+
+class SafetySupervisor {
+ public:
+  SafetySupervisor(const SupervisorConfig& config, int dof);
+  /// Checks the measured state; returns kFault (latched) if it is not finite or outside the
+  /// guards. Real-time safe.
+  Status CheckState(const ArmState& state) noexcept;
+  /// Checks and saturates the torque in place; kFault (latched) if not finite, kLimit if
+  /// saturated. While faulted the torque is zeroed. Real-time safe.
+  Status CheckTorque(JointVector* tau) noexcept;
+  /// Latches an external fault (e.g. the link is lost). Real-time safe.
+  void Trip(Fault f, int joint = -1) noexcept;
+  bool faulted() const noexcept { return fault_ != Fault::kNone; }
+  Fault fault() const noexcept { return fault_; }
+  int fault_joint() const noexcept { return fault_joint_; }
+  /// Clears the fault. Not called by the step itself.
+  void Reset() noexcept;
+
+ private:
+  SupervisorConfig config_;
+  Fault fault_ = Fault::kNone;
+  int fault_joint_ = -1;
+};
+
+}  // namespace s4c

@@ -1,0 +1,53 @@
+#pragma once
+// The bilateral system in the sim: the leader and follower ArmSides on the two simulated arms
+// of a World, joined by an in-process link, stepped in lockstep. Each side loads its own model
+// (from its URDF) and its identified parameters (models/ident/<arm>.yaml), as on the hardware.
+
+#include "controller/teleop/arm_side.h"
+#include "scenarios/parameter_file.h"
+#include "sim/world.h"
+
+#include <memory>
+
+namespace s4c::scenarios {
+
+struct BilateralConfig {
+  Architecture architecture = Architecture::k4cDC;
+  ArmSideConfig leader, follower;      ///< role and architecture are set from the fields above
+  LinkConfig link;
+  Estimate estimate = Estimate::kFeasible;
+  std::string parameters_dir;          ///< default: models/ident
+};
+
+class Bilateral {
+ public:
+  /// The world must hold arms called "leader" and "follower". Throws ConfigError if a
+  /// parameter file is missing or belongs to another robot.
+  Bilateral(sim::World& world, BilateralConfig config);
+  /// One 2 ms cycle: read both arms, update both sides with the latest messages, write the
+  /// torques (a faulted side's arm holds), send the messages, step the world. Real-time safe.
+  Status Cycle() noexcept;
+  const ArmSide& leader() const noexcept { return *sides_[0]; }
+  const ArmSide& follower() const noexcept { return *sides_[1]; }
+  const ArmState& state(int side) const noexcept { return states_[side]; }
+  const JointVector& torque(int side) const noexcept { return torques_[side]; }
+  std::uint64_t cycle() const noexcept { return cycle_; }
+
+ private:
+  sim::World& world_;
+  sim::SimArm* arms_[2];
+  std::unique_ptr<RobotModel> models_[2];
+  DynamicParameters params_[2];
+  std::unique_ptr<ArmSide> sides_[2];
+  std::unique_ptr<InProcessChannel> channels_[2];  // [0]: leader -> follower, [1]: follower -> leader
+  ArmState states_[2];
+  JointVector torques_[2];
+  Message out_[2], in_[2];
+  std::uint64_t cycle_ = 0;
+};
+
+/// The supervisor limits of an arm from its model: effort limits, joint limits, and velocity
+/// limits of 1.5 x the URDF's (the guard trips only on runaway motion).
+SupervisorConfig DefaultSupervisor(const RobotModel& model);
+
+}  // namespace s4c::scenarios

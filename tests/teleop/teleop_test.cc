@@ -1,0 +1,240 @@
+// External-torque estimation, the link, the supervisor and the bilateral arm sides.
+
+#include "scenarios/bilateral.h"
+#include "scenarios/config.h"
+#include "scenarios/hold_run.h"
+#include "tests/support/alloc_guard.h"
+#include "tests/support/error_message.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace s4c {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string ModelFile(const std::string& rel) { return std::string(S4C_MODELS_DIR) + "/" + rel; }
+
+sim::SceneConfig Scene(bool ideal) {
+  sim::SceneConfig s = scenarios::LoadScene(ModelFile("scenes/teleop.yaml"));
+  if (ideal)
+    for (auto& a : s.arms) a.plant = sim::ArmPlant::Ideal(4);
+  return s;
+}
+
+// --- estimation ---------------------------------------------------------------------------
+
+// The follower holds a pose while a known force pushes one of its links; at rest the estimate
+// must equal minus J^T F of that force (the arm pushes back on its surroundings).
+void ExpectEstimateMatchesForce(EstimatorKind kind, const std::string& link, const Eigen::Vector3d& p_L) {
+  sim::SceneConfig scene = Scene(true);
+  scene.arms[1].q_initial << 0.3, 0.6, -0.2, 1.4;
+  sim::World world(scene);
+  sim::SimArm& arm = world.arm("follower");
+  const RobotModel& model = arm.model();
+  const DynamicParameters params = DynamicParameters::Nominal(model);  // the ideal plant's truth
+  EstimatorConfig config;
+  config.kind = kind;
+  ExternalTorqueEstimator estimator(model, params, config, world.control_period());
+  JointHoldController hold(model, PidGains::PaperTableII(), scene.arms[1].q_initial, world.control_period());
+  JointHoldController hold_leader(world.arm("leader").model(), PidGains::PaperTableII(), scene.arms[0].q_initial,
+                                  world.control_period());
+  const Eigen::Vector3d F(15.0, -10.0, -20.0);
+  world.SetPointForce(0, "follower", link, p_L, F);
+  ArmState s, sl;
+  JointVector tau, tau_l;
+  for (int c = 0; c < 2500; ++c) {
+    arm.Read(&s);
+    estimator.Update(s.q, s.dq, s.tau_cmd);
+    hold.Update(s, &tau);
+    arm.Write(tau);
+    world.arm("leader").Read(&sl);
+    hold_leader.Update(sl, &tau_l);
+    world.arm("leader").Write(tau_l);
+    world.Step();
+  }
+  DynamicsWorkspace ws(model);
+  ForwardKinematics(model, ws, arm.TrueQ());
+  Jacobian J;
+  PointJacobian(model, ws, model.LinkIndex(link), p_L, &J);
+  const JointVector expected = -(J.topRows<3>().transpose() * F);
+  EXPECT_LT((estimator.tau_ext() - expected).cwiseAbs().maxCoeff(), 0.05 + 0.01 * expected.cwiseAbs().maxCoeff())
+      << link << "\nestimate " << estimator.tau_ext().transpose() << "\nexpected " << expected.transpose();
+  EXPECT_GT(expected.cwiseAbs().maxCoeff(), 2.0);
+}
+
+TEST(ExternalTorque, ContactOnTheForearmShowsUp) {
+  ExpectEstimateMatchesForce(EstimatorKind::kInverseDynamics, "wam_link4", Eigen::Vector3d(0, 0, 0.2));
+}
+
+TEST(ExternalTorque, ContactOnTheUpperArmShowsUp) {
+  ExpectEstimateMatchesForce(EstimatorKind::kInverseDynamics, "wam_link3", Eigen::Vector3d(-0.045, 0.3, 0));
+}
+
+TEST(ExternalTorque, MomentumObserverAgreesWithoutAcceleration) {
+  ExpectEstimateMatchesForce(EstimatorKind::kMomentumObserver, "wam_link4", Eigen::Vector3d(0, 0, 0.2));
+  ExpectEstimateMatchesForce(EstimatorKind::kMomentumObserver, "wam_link3", Eigen::Vector3d(-0.045, 0.3, 0));
+}
+
+TEST(ExternalTorque, BadConfigurationIsRefused) {
+  EstimatorConfig c;
+  c.acceleration_scale = 1.5;
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { c.Validate(); }), HasSubstr("acceleration_scale"));
+}
+
+// --- link ---------------------------------------------------------------------------------
+
+Message At(std::uint64_t seq) {
+  Message m;
+  m.sequence = seq;
+  m.q.setConstant(4, static_cast<double>(seq));
+  return m;
+}
+
+TEST(Link, DelaysByTheConfiguredCyclesAndDeliversTheNewest) {
+  LinkConfig c;
+  c.delay_cycles = 3;
+  InProcessChannel ch(c);
+  Message got;
+  for (std::uint64_t t = 1; t <= 10; ++t) {
+    ch.Send(At(t), t);
+    if (t < 4) {
+      EXPECT_FALSE(ch.Receive(t, &got));
+    } else {
+      ASSERT_TRUE(ch.Receive(t, &got));
+      EXPECT_EQ(got.sequence, t - 3);
+    }
+  }
+  EXPECT_FALSE(ch.Receive(10, &got));  // nothing new in the same cycle
+}
+
+TEST(Link, LosesTheConfiguredFractionReproducibly) {
+  LinkConfig c;
+  c.loss = 0.2;
+  c.seed = 3;
+  InProcessChannel a(c), b(c);
+  for (std::uint64_t t = 1; t <= 5000; ++t) {
+    a.Send(At(t), t);
+    b.Send(At(t), t);
+  }
+  EXPECT_NEAR(a.lost() / 5000.0, 0.2, 0.03);
+  EXPECT_EQ(a.lost(), b.lost());
+  c.loss = 1.0;
+  EXPECT_THROW(c.Validate(), ConfigError);
+}
+
+TEST(Link, JitterNeverDeliversAnOlderMessage) {
+  LinkConfig c;
+  c.delay_cycles = 1;
+  c.jitter_cycles = 4;
+  InProcessChannel ch(c);
+  Message got;
+  std::uint64_t last = 0;
+  for (std::uint64_t t = 1; t <= 2000; ++t) {
+    ch.Send(At(t), t);
+    if (ch.Receive(t, &got)) {
+      EXPECT_GT(got.sequence, last);
+      EXPECT_LE(got.sequence + 1, t);
+      last = got.sequence;
+    }
+  }
+  EXPECT_GT(last, 1990u);
+}
+
+// --- supervisor ---------------------------------------------------------------------------
+
+TEST(Supervisor, FaultsOnNanAndLimitsAndSaturates) {
+  SupervisorConfig c;
+  c.torque_limit = JointVector::Constant(2, 10.0);
+  c.lower = JointVector::Constant(2, -1.0);
+  c.upper = JointVector::Constant(2, 1.0);
+  c.velocity_limit = JointVector::Constant(2, 2.0);
+  SafetySupervisor s(c, 2);
+  ArmState st = ArmState::Zero(2);
+  EXPECT_EQ(s.CheckState(st), Status::kOk);
+  JointVector tau(2);
+  tau << 25.0, -3.0;
+  EXPECT_EQ(s.CheckTorque(&tau), Status::kLimit);
+  EXPECT_EQ(tau(0), 10.0);
+  st.dq(1) = 3.0;
+  EXPECT_EQ(s.CheckState(st), Status::kFault);
+  EXPECT_EQ(s.fault(), Fault::kVelocityLimit);
+  EXPECT_EQ(s.fault_joint(), 1);
+  EXPECT_EQ(s.CheckTorque(&tau), Status::kFault);
+  EXPECT_EQ(tau.cwiseAbs().maxCoeff(), 0.0);  // latched: nothing commanded
+  s.Reset();
+  st.dq(1) = 0.0;
+  st.q(0) = std::nan("");
+  EXPECT_EQ(s.CheckState(st), Status::kFault);
+  EXPECT_EQ(s.fault(), Fault::kNonFiniteInput);
+  c.torque_limit(1) = -1;
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { c.Validate(2); }), HasSubstr("torque_limit[1]"));
+}
+
+// --- architectures and the bilateral system ------------------------------------------------
+
+TEST(Architecture, NamesRoundTripAndUnknownNamesAreListed) {
+  for (const char* n : {"2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB"})
+    EXPECT_STREQ(ToString(ParseArchitecture(n)), n);
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([] { ParseArchitecture("4c-XX"); }),
+              ::testing::AllOf(HasSubstr("4c-XX"), HasSubstr("2c-GC-LFB")));
+  ArmSideConfig c;
+  c.gains.kp.resize(3);
+  c.supervisor.torque_limit = JointVector::Ones(4);
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { c.Validate(4); }), HasSubstr("kp"));
+  c = ArmSideConfig{};
+  c.gains.kd(2) = -1;
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { c.Validate(4); }), HasSubstr("kd[2]"));
+}
+
+TEST(Bilateral, FollowerTracksTheLeaderPushedByAKnownTorque) {
+  sim::World world(Scene(false));
+  scenarios::BilateralConfig config;
+  scenarios::Bilateral system(world, config);
+  JointVector human = JointVector::Zero(4);
+  double max_error = 0, max_q = 0;
+  for (int c = 0; c < 1500; ++c) {
+    human(0) = 8.0 * std::sin(2 * M_PI * 0.5 * c * 0.002);  // the "operator" swings the leader about J1
+    world.arm("leader").SetExternalJointTorque(human);
+    max_q = std::max(max_q, std::fabs(world.arm("leader").TrueQ()(0)));
+    ASSERT_NE(system.Cycle(), Status::kFault) << "cycle " << c << " leader " << ToString(system.leader().supervisor().fault()) << " joint " << system.leader().supervisor().fault_joint() << " follower " << ToString(system.follower().supervisor().fault()) << " joint " << system.follower().supervisor().fault_joint() << " ql " << world.arm("leader").TrueQ().transpose() << " dql " << world.arm("leader").TrueDq().transpose();
+    if (c > 250) max_error = std::max(max_error, std::fabs(world.arm("leader").TrueQ()(0) - world.arm("follower").TrueQ()(0)));
+  }
+  EXPECT_GT(max_q, 0.1) << "the leader should have moved";
+  EXPECT_LT(max_error, 0.05);
+  EXPECT_TRUE(system.leader().linked());
+  EXPECT_TRUE(system.follower().linked());
+}
+
+TEST(Bilateral, SilenceUnlinksAndHolds) {
+  sim::World world(Scene(false));
+  scenarios::BilateralConfig config;
+  config.link.loss = 0.999999;  // almost nothing arrives
+  scenarios::Bilateral system(world, config);
+  Status last = Status::kOk;
+  for (int c = 0; c < 500; ++c) last = system.Cycle();
+  EXPECT_EQ(last, Status::kLinkLost);
+  EXPECT_FALSE(system.leader().linked());
+  // Holding: the arms stay at home.
+  EXPECT_LT((world.arm("leader").TrueQ() - Scene(false).arms[0].q_initial).cwiseAbs().maxCoeff(), 5e-3);
+}
+
+TEST(Bilateral, FullCycleOfEveryArchitectureAllocatesNothing) {
+  if (!testing::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  for (const char* name : {"2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB"}) {
+    sim::World world(Scene(false));
+    scenarios::BilateralConfig config;
+    config.architecture = ParseArchitecture(name);
+    config.link.jitter_cycles = 2;
+    config.link.loss = 0.05;
+    scenarios::Bilateral system(world, config);
+    for (int c = 0; c < 20; ++c) system.Cycle();
+    testing::NoAllocScope guard;
+    for (int c = 0; c < 200; ++c) system.Cycle();
+    EXPECT_EQ(guard.allocations(), 0) << name;
+  }
+}
+
+}  // namespace
+}  // namespace s4c

@@ -7,6 +7,7 @@ add_library(s4c_scenarios
   identification_report.cc
   parameter_file.cc
   bilateral.cc
+  experiments.cc
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -40,8 +41,8 @@ std::string PoseAttrs(const Eigen::Isometry3d& X) {
 class Writer {
  public:
   Writer(const urdf::ModelInterface& urdf, const RobotModel& model, const ArmPlant& plant,
-         const std::string& prefix)
-      : urdf_(urdf), model_(model), plant_(plant), prefix_(prefix) {
+         const std::string& prefix, const std::vector<Payload>& payloads)
+      : urdf_(urdf), model_(model), plant_(plant), prefix_(prefix), payloads_(payloads) {
     for (const auto& l : model.locked_joints()) locked_[l.name] = l.position;
     for (const auto& [name, q] : model.spec().locked_joints) locked_.emplace(name, q);
   }
@@ -152,9 +153,28 @@ class Writer {
     Eigen::Isometry3d X;  // in the body frame
   };
 
+  // Every link's frame becomes a site; payloads mounted on the link hang from the same place.
   void Site(const std::string& name, const Eigen::Isometry3d& X, int depth) {
     Indent(depth);
     out_ << "<site name=\"" << prefix_ << name << "\" " << PoseAttrs(X) << " size=\"0.01\" group=\"4\"/>\n";
+    for (const Payload& p : payloads_) {
+      if (p.link != name) continue;
+      ++payloads_placed_;
+      Eigen::Isometry3d Xp = X;
+      Xp.translate(p.pos);
+      const Eigen::Vector3d s = 2 * p.half_size;
+      const Eigen::Vector3d I(p.mass / 12 * (s.y() * s.y() + s.z() * s.z()), p.mass / 12 * (s.x() * s.x() + s.z() * s.z()),
+                              p.mass / 12 * (s.x() * s.x() + s.y() * s.y()));
+      Indent(depth);
+      out_ << "<body name=\"" << prefix_ << p.name << "\" " << PoseAttrs(Xp) << ">\n";
+      Indent(depth + 1);
+      out_ << "<inertial pos=\"0 0 0\" mass=\"" << Num(p.mass) << "\" diaginertia=\"" << Vec(I) << "\"/>\n";
+      Indent(depth + 1);
+      out_ << "<geom name=\"" << prefix_ << p.name << "\" type=\"box\" size=\"" << Vec(p.half_size)
+           << "\" group=\"1\" contype=\"0\" conaffinity=\"0\" rgba=\"0.55 0.55 0.6 1\"/>\n";
+      Indent(depth);
+      out_ << "</body>\n";
+    }
   }
 
   void Link(const urdf::Link& link, const Eigen::Isometry3d& X_PL, int depth,
@@ -236,6 +256,12 @@ class Writer {
   const RobotModel& model_;
   const ArmPlant& plant_;
   std::string prefix_;
+  const std::vector<Payload>& payloads_;
+
+ public:
+  int payloads_placed_ = 0;
+
+ private:
   std::map<std::string, double> locked_;
   std::ostringstream out_;
   std::vector<std::string> warnings_;
@@ -244,10 +270,20 @@ class Writer {
 }  // namespace
 
 ArmMjcf ArmMjcfFromUrdf(const urdf::ModelInterface& urdf, const RobotModel& model,
-                        const ArmPlant& plant, const std::string& prefix) {
+                        const ArmPlant& plant, const std::string& prefix, const std::vector<Payload>& payloads) {
   plant.Validate(model.dof(), model.source() + " plant");
   if (!urdf.getRoot()) throw ModelError(model.source() + ": URDF has no root link");
-  return Writer(urdf, model, plant, prefix).Run();
+  for (const Payload& p : payloads) {
+    if (!(p.mass > 0) || !std::isfinite(p.mass))
+      throw ConfigError("payload '" + p.name + "': mass: expected > 0 kg, found " + std::to_string(p.mass));
+    if (!p.pos.allFinite() || !(p.half_size.minCoeff() > 0))
+      throw ConfigError("payload '" + p.name + "': expected a finite position and positive size");
+  }
+  Writer w(urdf, model, plant, prefix, payloads);
+  ArmMjcf out = w.Run();
+  if (w.payloads_placed_ != static_cast<int>(payloads.size()))
+    throw ConfigError(model.source() + ": a payload names a link that is not in the URDF");
+  return out;
 }
 
 }  // namespace s4c::sim

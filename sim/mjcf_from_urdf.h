@@ -14,6 +14,8 @@
 #include "controller/model/robot_model.h"
 #include "sim/plant.h"
 
+#include <Eigen/Core>
+
 #include <string>
 #include <vector>
 
@@ -22,6 +24,16 @@ class ModelInterface;
 }
 
 namespace s4c::sim {
+
+/// A rigid mass mounted on a link (the calibrated weights of the hard-contact experiment):
+/// a solid box of `mass` centred at `pos` in the link's frame. Part of the plant only.
+struct Payload {
+  std::string name;
+  std::string link;
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();  ///< [m], link frame
+  double mass = 0.0;                              ///< [kg]
+  Eigen::Vector3d half_size{0.03, 0.03, 0.03};    ///< [m]
+};
 
 struct ArmMjcf {
   std::string xml;                    ///< the fragment
@@ -32,6 +44,7 @@ struct ArmMjcf {
 /// (built from the same URDF), with names prefixed by `prefix` (e.g. "leader/").
 /// Throws ModelError if the plant does not match the model.
 ArmMjcf ArmMjcfFromUrdf(const urdf::ModelInterface& urdf, const RobotModel& model,
-                        const ArmPlant& plant, const std::string& prefix);
+                        const ArmPlant& plant, const std::string& prefix,
+                        const std::vector<Payload>& payloads = {});
 
 }  // namespace s4c::sim

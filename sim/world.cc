@@ -59,7 +59,7 @@ World::World(const SceneConfig& config) : config_(config) {
       auto urdf = ParseUrdfFile(setup.urdf_path);
       RobotModel model = RobotModel::FromUrdf(*urdf, setup.chain, setup.urdf_path);
       setup.plant.Validate(model.dof(), setup.name + " plant");
-      ArmMjcf mjcf = ArmMjcfFromUrdf(*urdf, model, setup.plant, setup.name + "/");
+      ArmMjcf mjcf = ArmMjcfFromUrdf(*urdf, model, setup.plant, setup.name + "/", setup.payloads);
       AddToVfs(vfs.get(), setup.include_file, mjcf.xml);
       generated_.emplace_back(setup.include_file, mjcf.xml);
       arm->model_ = std::make_unique<RobotModel>(std::move(model));
@@ -168,6 +168,14 @@ void World::SetPointForce(int slot, const std::string& arm_name, const std::stri
   const int body = mj_name2id(model_, mjOBJ_BODY, name.c_str());
   if (body < 0) throw ConfigError("point force: '" + name + "' is not a body of the scene");
   point_forces_[slot] = {body, p_L, F_W};
+}
+
+int World::SensorAddress(const std::string& name) const {
+  const int id = mj_name2id(model_, mjOBJ_SENSOR, name.c_str());
+  if (id >= 0) return model_->sensor_adr[id];
+  std::string names;
+  for (int i = 0; i < model_->nsensor; ++i) names += (names.empty() ? "" : ", ") + std::string(mj_id2name(model_, mjOBJ_SENSOR, i));
+  throw ConfigError(config_.mjcf_path + ": no sensor '" + name + "' (sensors: " + (names.empty() ? "none" : names) + ")");
 }
 
 void World::ClearPointForces() noexcept {

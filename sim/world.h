@@ -13,6 +13,7 @@
 #include "controller/backend.h"
 #include "controller/estimation/filters.h"
 #include "controller/model/robot_model.h"
+#include "sim/mjcf_from_urdf.h"
 #include "sim/plant.h"
 
 #include <mujoco/mujoco.h>
@@ -34,6 +35,7 @@ struct ArmSetup {
   JointVector q_initial;     ///< initial joint positions [rad]
   std::string include_file;  ///< the name the scene MJCF uses in <include file="..."/> for this arm
   std::string arm_file;      ///< the arm file it came from (for messages), if any
+  std::vector<Payload> payloads;  ///< masses mounted on links (plant only; the controller does not know them)
 };
 
 struct SceneConfig {
@@ -140,6 +142,9 @@ class World {
   void SetPointForce(int slot, const std::string& arm, const std::string& link, const Eigen::Vector3d& p_L,
                      const Eigen::Vector3d& F_W);
   void ClearPointForces() noexcept;
+  /// Index of the scene's sensor `name` into mjData::sensordata; throws ConfigError listing
+  /// the sensors if there is none.
+  int SensorAddress(const std::string& name) const;
   /// Total count of MuJoCo warnings so far (instability, contact buffer full, ...).
   int warning_count() const noexcept;
   /// The generated MJCF fragment of each arm, by include name (for inspection and debugging).

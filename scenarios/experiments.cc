@@ -1,0 +1,342 @@
+#include "scenarios/experiments.h"
+
+#include "scenarios/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <memory>
+
+namespace s4c::scenarios {
+
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr double kScaleResolution = 1e-4 * kGravity;  // 0.1 g in newtons
+constexpr double kPayloadLimit = 4.0;                 // kg, the 4-DOF WAM's
+
+std::string Where(const std::string& file, const YAML::Node& n, const std::string& field) {
+  return file + (n.Mark().line >= 0 ? ":" + std::to_string(n.Mark().line + 1) : "") + ": " + field;
+}
+
+double Number(const YAML::Node& n, const std::string& file, const std::string& field) {
+  try {
+    const double v = n.as<double>();
+    if (!std::isfinite(v)) throw ConfigError(Where(file, n, field) + ": expected a finite number");
+    return v;
+  } catch (const YAML::Exception&) {
+    throw ConfigError(Where(file, n, field) + ": expected a number");
+  }
+}
+
+JointVector Vector(const YAML::Node& n, const std::string& file, const std::string& field, int size) {
+  if (!n.IsSequence() || static_cast<int>(n.size()) != size)
+    throw ConfigError(Where(file, n, field) + ": expected a list of " + std::to_string(size) + " numbers");
+  JointVector v(size);
+  for (int i = 0; i < size; ++i) v(i) = Number(n[i], file, field + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+}  // namespace
+
+void ExperimentConfig::Validate() const {
+  const std::string f = file.empty() ? "experiment" : file;
+  if (!(duration > 0)) throw ConfigError(f + ": duration: expected > 0 s");
+  if (trials < 1) throw ConfigError(f + ": trials: expected >= 1");
+  if (start.size() != 4) throw ConfigError(f + ": start: expected 4 joint positions");
+  if (controllers.empty()) throw ConfigError(f + ": controllers: expected at least one");
+  for (const auto& c : controllers) {
+    try {
+      ParseArchitecture(c);
+    } catch (const ConfigError& e) {
+      throw ConfigError(f + ": controllers: " + e.what());
+    }
+  }
+  if (kind == ExperimentKind::kFreeMotion) {
+    if (amplitudes.empty()) throw ConfigError(f + ": free_motion.amplitudes: expected at least one row");
+    if (frequencies.size() != 4) throw ConfigError(f + ": free_motion.frequencies: expected 4 values");
+  } else {
+    if (weights.empty()) throw ConfigError(f + ": hard_contact.weights: expected at least one mass");
+    for (double w : weights)
+      if (!(w > 0) || w > kPayloadLimit)
+        throw ConfigError(f + ": hard_contact.weights: " + std::to_string(w) + " kg is outside (0, " +
+                          std::to_string(kPayloadLimit) + "] kg, the 4-DOF WAM's payload");
+  }
+  if (!(force_gain >= 0) || force_gain > 1) throw ConfigError(f + ": force_gain: expected 0..1");
+  if (!(acceleration_scale >= 0) || acceleration_scale > 1) throw ConfigError(f + ": acceleration_scale: expected 0..1");
+  if (!(analysis_start >= 0) || analysis_start >= duration) throw ConfigError(f + ": analysis_start: expected 0 <= t < duration");
+  if (!(steady_start > 0) || steady_start >= 1) throw ConfigError(f + ": steady_start: expected a fraction in (0, 1)");
+  link.Validate();
+}
+
+ExperimentConfig LoadExperiment(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot read the scenario file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  auto need = [&](const YAML::Node& map, const char* key, const std::string& ctx) {
+    const YAML::Node n = map[key];
+    if (!n) throw ConfigError(Where(path, map, ctx + key) + ": missing");
+    return n;
+  };
+  ExperimentConfig c;
+  c.file = path;
+  c.name = need(root, "name", "").as<std::string>();
+  const std::string kind = need(root, "kind", "").as<std::string>();
+  if (kind == "free_motion")
+    c.kind = ExperimentKind::kFreeMotion;
+  else if (kind == "hard_contact")
+    c.kind = ExperimentKind::kHardContact;
+  else
+    throw ConfigError(Where(path, root["kind"], "kind") + ": expected free_motion or hard_contact, found '" + kind + "'");
+  if (root["scene"]) c.scene = root["scene"].as<std::string>();
+  c.duration = Number(need(root, "duration", ""), path, "duration");
+  c.start = Vector(need(root, "start", ""), path, "start", 4);
+  if (root["trials"]) c.trials = static_cast<int>(Number(root["trials"], path, "trials"));
+  if (const YAML::Node n = root["controllers"]) c.controllers = n.as<std::vector<std::string>>();
+  if (root["force_gain"]) c.force_gain = Number(root["force_gain"], path, "force_gain");
+  if (root["acceleration_scale"]) c.acceleration_scale = Number(root["acceleration_scale"], path, "acceleration_scale");
+  if (const YAML::Node n = root["feedforward_at"]) {
+    const std::string v = n.as<std::string>();
+    if (v == "other") c.feedforward_at = FeedForwardAt::kOtherArm;
+    else if (v == "own") c.feedforward_at = FeedForwardAt::kOwnArm;
+    else throw ConfigError(Where(path, n, "feedforward_at") + ": expected other or own, found '" + v + "'");
+  }
+  if (const YAML::Node n = root["estimator"]) {
+    const std::string v = n.as<std::string>();
+    if (v == "inverse_dynamics") c.estimator = EstimatorKind::kInverseDynamics;
+    else if (v == "momentum_observer") c.estimator = EstimatorKind::kMomentumObserver;
+    else throw ConfigError(Where(path, n, "estimator") + ": expected inverse_dynamics or momentum_observer, found '" + v + "'");
+  }
+  if (root["analysis_start"]) c.analysis_start = Number(root["analysis_start"], path, "analysis_start");
+  if (root["seed"]) c.seed = static_cast<unsigned>(Number(root["seed"], path, "seed"));
+  if (c.kind == ExperimentKind::kFreeMotion) {
+    const YAML::Node fm = need(root, "free_motion", "");
+    const YAML::Node rows = need(fm, "amplitudes", "free_motion.");
+    for (size_t i = 0; i < rows.size(); ++i)
+      c.amplitudes.push_back(Vector(rows[i], path, "free_motion.amplitudes[" + std::to_string(i) + "]", 4));
+    c.frequencies = Vector(need(fm, "frequencies", "free_motion."), path, "free_motion.frequencies", 4);
+  } else {
+    const YAML::Node hc = need(root, "hard_contact", "");
+    const YAML::Node w = need(hc, "weights", "hard_contact.");
+    for (size_t i = 0; i < w.size(); ++i) c.weights.push_back(Number(w[i], path, "hard_contact.weights[" + std::to_string(i) + "]"));
+    if (hc["weight_link"]) c.weight_link = hc["weight_link"].as<std::string>();
+    if (const YAML::Node o = hc["weight_offset"]) {
+      const JointVector v = Vector(o, path, "hard_contact.weight_offset", 3);
+      c.weight_offset = v.head<3>();
+    }
+    if (hc["steady_start"]) c.steady_start = Number(hc["steady_start"], path, "hard_contact.steady_start");
+  }
+  c.Validate();
+  return c;
+}
+
+TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial) {
+  sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
+  scene.seed = config.seed * 1000u + static_cast<unsigned>(magnitude) * 10u + static_cast<unsigned>(trial);
+  for (auto& arm : scene.arms) arm.q_initial = config.start;
+  const bool contact = config.kind == ExperimentKind::kHardContact;
+  double weight = 0;
+  if (contact) {
+    weight = config.weights[magnitude];
+    sim::Payload p;
+    p.name = "weight";
+    p.link = config.weight_link;
+    p.pos = config.weight_offset;
+    p.mass = weight;
+    scene.arms[0].payloads.push_back(p);
+  }
+  sim::World world(scene);
+  BilateralConfig bc;
+  bc.architecture = ParseArchitecture(controller);
+  for (ArmSideConfig* s : {&bc.leader, &bc.follower}) {
+    s->force_gain = config.force_gain;
+    s->feedforward_at = config.feedforward_at;
+    s->estimator.kind = config.estimator;
+    s->estimator.acceleration_scale = config.acceleration_scale;
+  }
+  bc.link = config.link;
+  Bilateral system(world, bc);
+  sim::SimArm& leader = world.arm("leader");
+  sim::SimArm& follower = world.arm("follower");
+  const RobotModel& lm = leader.model();
+  DynamicsWorkspace ws(lm);
+  const int weight_link = contact ? lm.LinkIndex(config.weight_link) : -1;
+  const int scale = contact ? world.SensorAddress("kitchen_scale") : -1;
+
+  const size_t cycles = static_cast<size_t>(std::lround(config.duration / world.control_period()));
+  TrialLog log;
+  for (auto* v : {&log.q_l, &log.q_f, &log.tau_h_hat, &log.tau_e_hat, &log.tau_h_true, &log.tau_e_true}) v->reserve(cycles);
+  log.t.reserve(cycles);
+  log.scale_newton.reserve(cycles);
+  // Operator torque phases differ per trial.
+  JointVector phase(4);
+  for (int j = 0; j < 4; ++j) phase(j) = 0.7 * trial + 1.3 * j;
+  JointVector human = JointVector::Zero(4);
+  Jacobian J;
+  for (size_t c = 0; c < cycles; ++c) {
+    const double t = world.time();
+    if (!contact) {
+      for (int j = 0; j < 4; ++j)
+        human(j) = config.amplitudes[magnitude](j) * std::sin(2 * M_PI * config.frequencies(j) * t + phase(j));
+      leader.SetExternalJointTorque(human);
+    }
+    if (system.Cycle() == Status::kFault) ++log.faults;
+    log.t.push_back(t);
+    log.q_l.push_back(leader.TrueQ());
+    log.q_f.push_back(follower.TrueQ());
+    log.tau_h_hat.push_back(-system.leader().tau_ext());
+    log.tau_e_hat.push_back(system.follower().tau_ext());
+    if (contact) {
+      // The weights' gravity through the leader's Jacobian is the operator's torque.
+      ForwardKinematics(lm, ws, leader.TrueQ());
+      PointJacobian(lm, ws, weight_link, config.weight_offset, &J);
+      log.tau_h_true.push_back(J.topRows<3>().transpose() * Eigen::Vector3d(0, 0, -weight * kGravity));
+      log.scale_newton.push_back(kScaleResolution * std::nearbyint(world.data()->sensordata[scale] / kScaleResolution));
+    } else {
+      log.tau_h_true.push_back(human);
+      log.scale_newton.push_back(0.0);
+    }
+    // The follower pushes on its surroundings with minus the contact torque it receives.
+    log.tau_e_true.push_back(-follower.TrueContactTorque());
+  }
+  return log;
+}
+
+JointVector Nrmse(const std::vector<JointVector>& x, const std::vector<JointVector>& ref, size_t from) {
+  const int n = ref.empty() ? 0 : static_cast<int>(ref[0].size());
+  JointVector out(n);
+  for (int j = 0; j < n; ++j) {
+    double se = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    size_t count = 0;
+    for (size_t k = from; k < ref.size(); ++k, ++count) {
+      se += (x[k](j) - ref[k](j)) * (x[k](j) - ref[k](j));
+      lo = std::min(lo, ref[k](j));
+      hi = std::max(hi, ref[k](j));
+    }
+    out(j) = hi - lo > 1e-9 && count ? 100.0 * std::sqrt(se / count) / (hi - lo) : std::nan("");
+  }
+  return out;
+}
+
+TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log) {
+  TrialMetrics m;
+  const size_t n = log.t.size();
+  const size_t from = std::min(n, static_cast<size_t>(std::lround(config.analysis_start / 0.002)));
+  m.faults = log.faults;
+  m.estimation_nrmse_leader = Nrmse(log.tau_h_hat, log.tau_h_true, from);
+  m.estimation_nrmse_follower = Nrmse(log.tau_e_hat, log.tau_e_true, from);
+  auto rms = [&](auto&& value, size_t begin, int j) {
+    double s = 0;
+    for (size_t k = begin; k < n; ++k) s += value(k, j) * value(k, j);
+    return std::sqrt(s / std::max<size_t>(1, n - begin));
+  };
+  const int dof = 4;
+  if (config.kind == ExperimentKind::kFreeMotion) {
+    m.tracking_nrmse = Nrmse(log.q_f, log.q_l, from);
+    m.leader_impedance.resize(dof);
+    for (int j = 0; j < dof; ++j) {
+      const double torque = rms([&](size_t k, int i) { return log.tau_h_hat[k](i); }, from, j);
+      const double motion = rms([&](size_t k, int i) { return log.q_l[k](i) - log.q_l[0](i); }, from, j);
+      m.leader_impedance(j) = motion > 0 ? torque / motion : std::nan("");
+    }
+  } else {
+    m.force_tracking_nrmse = Nrmse(log.tau_e_hat, log.tau_h_hat, from);
+    const size_t steady = static_cast<size_t>(config.steady_start * n);
+    m.z11.resize(dof);
+    for (int j = 0; j < dof; ++j) {
+      const double torque = rms([&](size_t k, int i) { return log.tau_h_hat[k](i); }, steady, j);
+      const double error = rms([&](size_t k, int i) { return log.q_l[k](i) - log.q_f[k](i); }, steady, j);
+      m.z11(j) = error > 0 ? torque / error : std::nan("");
+    }
+    double s = 0;
+    for (size_t k = steady; k < n; ++k) s += log.scale_newton[k];
+    m.scale_mean_newton = s / std::max<size_t>(1, n - steady);
+  }
+  return m;
+}
+
+void TrialLog::WriteCsv(const std::string& path) const {
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+  if (!f) throw Error(path + ": cannot write the trial log");
+  std::fprintf(f.get(), "t");
+  for (const char* g : {"q_l", "q_f", "tau_h_hat", "tau_e_hat", "tau_h_true", "tau_e_true"})
+    for (int j = 1; j <= 4; ++j) std::fprintf(f.get(), ",%s%d", g, j);
+  std::fprintf(f.get(), ",scale_N\n");
+  for (size_t k = 0; k < t.size(); ++k) {
+    std::fprintf(f.get(), "%.3f", t[k]);
+    for (const auto* v : {&q_l, &q_f, &tau_h_hat, &tau_e_hat, &tau_h_true, &tau_e_true})
+      for (int j = 0; j < 4; ++j) std::fprintf(f.get(), ",%.6g", (*v)[k](j));
+    std::fprintf(f.get(), ",%.5g\n", scale_newton[k]);
+  }
+}
+
+namespace {
+
+// Regularized incomplete beta I_x(a, b) by its continued fraction (Lentz).
+double BetaContinuedFraction(double a, double b, double x) {
+  const double tiny = 1e-300;
+  double c = 1.0, d = 1.0 - (a + b) * x / (a + 1.0);
+  if (std::fabs(d) < tiny) d = tiny;
+  d = 1.0 / d;
+  double h = d;
+  for (int m = 1; m <= 300; ++m) {
+    const double m2 = 2.0 * m;
+    double aa = m * (b - m) * x / ((a + m2 - 1) * (a + m2));
+    d = 1.0 + aa * d;
+    if (std::fabs(d) < tiny) d = tiny;
+    c = 1.0 + aa / c;
+    if (std::fabs(c) < tiny) c = tiny;
+    d = 1.0 / d;
+    h *= d * c;
+    aa = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1));
+    d = 1.0 + aa * d;
+    if (std::fabs(d) < tiny) d = tiny;
+    c = 1.0 + aa / c;
+    if (std::fabs(c) < tiny) c = tiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::fabs(del - 1.0) < 1e-14) break;
+  }
+  return h;
+}
+
+double IncompleteBeta(double a, double b, double x) {
+  if (x <= 0) return 0.0;
+  if (x >= 1) return 1.0;
+  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x));
+  if (x < (a + 1) / (a + b + 2)) return front * BetaContinuedFraction(a, b, x) / a;
+  return 1.0 - front * BetaContinuedFraction(b, a, 1 - x) / b;
+}
+
+}  // namespace
+
+double WelchP(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() < 2 || b.size() < 2) return 1.0;
+  auto stats = [](const std::vector<double>& v, double* mean, double* var) {
+    double s = 0;
+    for (double x : v) s += x;
+    *mean = s / v.size();
+    double s2 = 0;
+    for (double x : v) s2 += (x - *mean) * (x - *mean);
+    *var = s2 / (v.size() - 1);
+  };
+  double ma, va, mb, vb;
+  stats(a, &ma, &va);
+  stats(b, &mb, &vb);
+  const double sa = va / a.size(), sb = vb / b.size();
+  if (sa + sb <= 0) return ma == mb ? 1.0 : 0.0;
+  const double t = (ma - mb) / std::sqrt(sa + sb);
+  const double nu = (sa + sb) * (sa + sb) / (sa * sa / (a.size() - 1) + sb * sb / (b.size() - 1));
+  return IncompleteBeta(nu / 2, 0.5, nu / (nu + t * t));
+}
+
+}  // namespace s4c::scenarios

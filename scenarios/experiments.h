@@ -1,0 +1,91 @@
+#pragma once
+// The transparency experiments of the paper's Section IV-D (after Aliaga et al. 2004), with
+// the metric definitions of evaluation.md:
+//  - free motion: known torques drive the leader (the "operator", exact in the sim), the
+//    follower moves in free space; position tracking NRMSE(q_f, q_l) and leader impedance
+//    RMS(tau_h_hat) / RMS(q_l - q_l(0));
+//  - hard contact: calibrated weights on the leader's tool, the follower's flange on a kitchen
+//    scale; force tracking NRMSE(tau_e_hat, tau_h_hat) and maximum transmittable impedance
+//    Z11 = RMS(tau_h_hat) / RMSE(q_l - q_f);
+//  - estimation error NRMSE(tau_ext_hat, tau_ext_true) per arm.
+// Scenario files (scenarios/*.yaml) hold the settings; LoadExperiment reads them.
+
+#include "scenarios/bilateral.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace s4c::scenarios {
+
+enum class ExperimentKind { kFreeMotion, kHardContact };
+
+struct ExperimentConfig {
+  std::string file;                  ///< the scenario file (for messages)
+  std::string name;
+  ExperimentKind kind = ExperimentKind::kFreeMotion;
+  std::string scene = "scenes/teleop.yaml";
+  double duration = 10.0;            ///< per trial [s]
+  JointVector start;                 ///< both arms start here [rad]
+  int trials = 3;
+  std::vector<std::string> controllers{"2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB"};
+  // Free motion: operator torque A_j sin(2 pi f_j t + phase), one amplitude row per magnitude.
+  std::vector<JointVector> amplitudes;  ///< [N m]
+  JointVector frequencies;              ///< [Hz]
+  // Hard contact: weights on the leader.
+  std::vector<double> weights;          ///< [kg], one per magnitude, each <= the 4 kg payload
+  std::string weight_link = "wam_tool";
+  Eigen::Vector3d weight_offset{0, 0, 0.04};  ///< weight centre in the link frame [m]
+  double analysis_start = 0.5;          ///< metrics from this time on [s]
+  double steady_start = 0.6;            ///< hard contact: Z11 over t >= steady_start * duration
+  // Controller settings shared by all controllers of the experiment.
+  double force_gain = 0.5;
+  double acceleration_scale = 0.25;
+  FeedForwardAt feedforward_at = FeedForwardAt::kOtherArm;
+  EstimatorKind estimator = EstimatorKind::kInverseDynamics;
+  LinkConfig link;
+  unsigned seed = 1;
+
+  int magnitudes() const { return kind == ExperimentKind::kFreeMotion ? static_cast<int>(amplitudes.size()) : static_cast<int>(weights.size()); }
+  /// Throws ConfigError naming the file and the field.
+  void Validate() const;
+};
+
+/// Reads a scenario file. Throws ConfigError naming the file, line and field.
+ExperimentConfig LoadExperiment(const std::string& path);
+
+/// One trial's signals, one row per 2 ms cycle (true positions; estimates as the sides see them).
+struct TrialLog {
+  std::vector<double> t;
+  std::vector<JointVector> q_l, q_f, tau_h_hat, tau_e_hat, tau_h_true, tau_e_true;
+  std::vector<double> scale_newton;  ///< kitchen-scale reading (hard contact) [N], 0.1 g resolution
+  int faults = 0;
+  void WriteCsv(const std::string& path) const;
+};
+
+/// Per-joint metrics of one trial.
+struct TrialMetrics {
+  std::string controller;
+  int magnitude = 0, trial = 0;
+  JointVector tracking_nrmse;      ///< free motion [%]
+  JointVector leader_impedance;    ///< free motion [N m / rad]
+  JointVector force_tracking_nrmse;///< hard contact [%]
+  JointVector z11;                 ///< hard contact [N m / rad]
+  JointVector estimation_nrmse_leader, estimation_nrmse_follower;  ///< [%] (NaN where the truth is flat)
+  double scale_mean_newton = 0;    ///< hard contact, steady window
+  int faults = 0;
+};
+
+/// Runs one trial of `controller`. Real-time rules hold inside the loop; the log is preallocated.
+TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial);
+
+/// Metrics of a trial log.
+TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log);
+
+/// NRMSE(x, ref) per column: RMSE / (max(ref) - min(ref)) * 100 %; NaN if ref is flat.
+JointVector Nrmse(const std::vector<JointVector>& x, const std::vector<JointVector>& ref, size_t from);
+
+/// Welch's t-test of two samples: two-sided p-value (1 when either has fewer than 2 values).
+double WelchP(const std::vector<double>& a, const std::vector<double>& b);
+
+}  // namespace s4c::scenarios

@@ -1,0 +1,19 @@
+# Free motion (the paper's Section IV-D): known torques drive the leader, the follower moves in
+# free space. Two magnitudes x three trials (phases differ per trial) for every controller.
+name: free_motion
+kind: free_motion
+scene: scenes/teleop.yaml
+duration: 8.0            # s per trial
+start: [0.0, 0.8, 0.0, 1.6]
+trials: 3
+controllers: [2c-GC, 2c-DC, 4c-GC, 4c-DC, 2c-GC-FF, 2c-GC-LFB]
+force_gain: 0.5          # Cf (Table II)
+acceleration_scale: 0.25 # alpha
+feedforward_at: other    # eq. 26; "own" = the paper's group's code
+estimator: inverse_dynamics
+free_motion:
+  # operator torque A_j sin(2 pi f_j t + phase) on J1..J4 [N m], one row per magnitude
+  amplitudes:
+    - [3.0, 6.0, 2.0, 1.5]
+    - [6.0, 12.0, 4.0, 3.0]
+  frequencies: [0.5, 0.5, 0.6, 0.7]   # Hz

@@ -1,0 +1,19 @@
+# Hard contact (the paper's Section IV-D): calibrated weights on the leader's tool plate press
+# it down; the follower's flange, last link perpendicular to the ground, presses on a kitchen
+# scale (0.1 g resolution). Two weights x three trials for every controller.
+name: hard_contact
+kind: hard_contact
+scene: scenes/hard_contact.yaml
+duration: 6.0            # s per trial
+start: [0.0, 1.0, 0.0, 2.14]   # flange 1.5 cm above the platen
+trials: 3
+controllers: [2c-GC, 2c-DC, 4c-GC, 4c-DC, 2c-GC-FF, 2c-GC-LFB]
+force_gain: 0.5
+acceleration_scale: 0.25
+feedforward_at: other
+estimator: inverse_dynamics
+hard_contact:
+  weights: [0.5, 1.0]            # kg (the 4-DOF WAM carries 4 kg)
+  weight_link: wam_tool
+  weight_offset: [0.0, 0.0, 0.04]  # m, below the tool plate
+  steady_start: 0.6              # Z11 over the last 40 % of the trial

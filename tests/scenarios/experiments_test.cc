@@ -1,0 +1,126 @@
+// The transparency experiments: metric helpers, scenario files, and the hard-contact findings
+// that must hold (4c-DC transmits the operator's torque; force feedback doubles Z11).
+
+#include "scenarios/config.h"
+#include "scenarios/experiments.h"
+#include "tests/support/error_message.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+namespace s4c::scenarios {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+std::string ScenarioFile(const std::string& name) {
+  return (fs::path(S4C_MODELS_DIR).parent_path() / "scenarios" / name).string();
+}
+
+TEST(Metrics, WelchPValueMatchesTheStudentDistribution) {
+  // t = -1.897, nu = 5.882; two-sided p by numerical integration of Student's t density: 0.10753.
+  EXPECT_NEAR(WelchP({1, 2, 3, 4, 5}, {2, 4, 6, 8, 10}), 0.107531, 1e-5);
+  EXPECT_NEAR(WelchP({1, 2, 3}, {1, 2, 3}), 1.0, 1e-12);
+  EXPECT_LT(WelchP({1.0, 1.1, 0.9, 1.05}, {2.0, 2.1, 1.9, 2.05}), 1e-4);
+  EXPECT_EQ(WelchP({1.0}, {2.0, 3.0}), 1.0);
+}
+
+TEST(Metrics, NrmseIsRmseOverTheReferenceRange) {
+  std::vector<JointVector> ref, x;
+  for (int k = 0; k < 100; ++k) {
+    JointVector r(2), v(2);
+    r << k / 99.0 * 4.0, 1.0;  // range 4; a flat second column
+    v << r(0) + (k % 2 ? 0.2 : -0.2), 1.0;
+    ref.push_back(r);
+    x.push_back(v);
+  }
+  const JointVector n = Nrmse(x, ref, 0);
+  EXPECT_NEAR(n(0), 100.0 * 0.2 / 4.0, 1e-9);
+  EXPECT_TRUE(std::isnan(n(1)));  // undefined on a flat reference
+}
+
+TEST(ScenarioFiles, ShippedFilesLoad) {
+  const ExperimentConfig fm = LoadExperiment(ScenarioFile("free_motion.yaml"));
+  EXPECT_EQ(fm.kind, ExperimentKind::kFreeMotion);
+  EXPECT_EQ(fm.magnitudes(), 2);
+  EXPECT_EQ(fm.trials, 3);
+  EXPECT_EQ(fm.controllers.size(), 6u);
+  const ExperimentConfig hc = LoadExperiment(ScenarioFile("hard_contact.yaml"));
+  EXPECT_EQ(hc.kind, ExperimentKind::kHardContact);
+  EXPECT_EQ(hc.weights.size(), 2u);
+}
+
+std::string Mutated(const std::string& from, const std::string& to) {
+  std::ifstream in(ScenarioFile("hard_contact.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const fs::path p = fs::temp_directory_path() / ("s4c_scenario_" + std::to_string(getpid()) + ".yaml");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(ScenarioFiles, BadValuesAreRefusedWithFileAndField) {
+  const std::string unknown = Mutated("controllers: [2c-GC,", "controllers: [2c-XY,");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(unknown); }),
+              ::testing::AllOf(HasSubstr(unknown), HasSubstr("2c-XY")));
+  const std::string heavy = Mutated("weights: [0.5, 1.0]", "weights: [0.5, 5.0]");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(heavy); }),
+              ::testing::AllOf(HasSubstr("hard_contact.weights"), HasSubstr("payload")));
+  const std::string negative = Mutated("weights: [0.5, 1.0]", "weights: [-0.5, 1.0]");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(negative); }), HasSubstr("weights"));
+  const std::string missing = Mutated("duration: 6.0", "");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(missing); }), HasSubstr("duration: missing"));
+  const std::string cf = Mutated("force_gain: 0.5", "force_gain: 1.5");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(cf); }), HasSubstr("force_gain"));
+  fs::remove(unknown);
+}
+
+// One short hard-contact trial per controller, 1 kg on the leader.
+class HardContact : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    config_ = LoadExperiment(ScenarioFile("hard_contact.yaml"));
+    config_.duration = 4.0;
+    for (const char* c : {"2c-GC", "4c-GC", "4c-DC", "2c-GC-FF"}) metrics_[c] = Score(config_, RunTrial(config_, c, 1, 0));
+  }
+  static ExperimentConfig config_;
+  static std::map<std::string, TrialMetrics> metrics_;
+};
+ExperimentConfig HardContact::config_;
+std::map<std::string, TrialMetrics> HardContact::metrics_;
+
+TEST_F(HardContact, FollowerPressesTheScaleAndNothingFaults) {
+  for (const auto& [name, m] : metrics_) {
+    EXPECT_EQ(m.faults, 0) << name;
+    // 1 kg on the leader's tool, about 0.53 m from J2, comes out at the follower's flange
+    // 0.53 m from its J2: the scale reads close to the weight, 9.8 N.
+    EXPECT_GT(m.scale_mean_newton, 6.0) << name;
+  }
+}
+
+TEST_F(HardContact, FourChannelDcTransmitsTheOperatorsTorque) {
+  // Steady hard contact: tau_h_hat = tau_e_hat for a transparent system (headline joints).
+  const TrialMetrics& m = metrics_["4c-DC"];
+  EXPECT_LT(m.force_tracking_nrmse(1), 3.0);
+  EXPECT_LT(m.force_tracking_nrmse(3), 3.0);
+}
+
+TEST_F(HardContact, ForceFeedbackDoublesTheTransmittableImpedance) {
+  // Z11 = Cp / (1 - Cf) in hard contact: Cf = 0.5 doubles the two-channel Z11 (J2, kp 1000).
+  const double two = metrics_["2c-GC"].z11(1), four = metrics_["4c-GC"].z11(1);
+  EXPECT_NEAR(two, 1000.0, 150.0);
+  EXPECT_NEAR(four / two, 2.0, 0.2);
+  EXPECT_GT(metrics_["4c-DC"].z11(1), 1.7 * two);
+  // Force feedforward degrades it (the paper's finding).
+  EXPECT_LT(metrics_["2c-GC-FF"].z11(1), two);
+}
+
+}  // namespace
+}  // namespace s4c::scenarios

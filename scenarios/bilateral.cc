@@ -27,10 +27,11 @@ Bilateral::Bilateral(sim::World& world, BilateralConfig config) : world_(world) 
   for (int i = 0; i < 2; ++i) {
     arms_[i] = &world.arm(names[i]);
     models_[i] = std::make_unique<RobotModel>(RobotModel::FromUrdfFile(arms_[i]->urdf_path(), arms_[i]->chain()));
-    const ParameterFile file = LoadParameterFile((std::filesystem::path(dir) / (std::string(names[i]) + ".yaml")).string(),
-                                                 *models_[i]);
+    const ParameterFile file = LoadParameterFile(
+        (std::filesystem::path(dir) / (std::string(names[i]) + config.parameters_suffix + ".yaml")).string(), *models_[i]);
     Regressor regressor(*models_[i], file.options);
     params_[i] = file.Parameters(regressor, config.estimate);
+    if (config.viscous_only) params_[i].coulomb.setZero();
     ArmSideConfig side = i == 0 ? config.leader : config.follower;
     side.role = i == 0 ? Role::kLeader : Role::kFollower;
     side.architecture = config.architecture;

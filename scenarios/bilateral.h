@@ -17,6 +17,12 @@ struct BilateralConfig {
   LinkConfig link;
   Estimate estimate = Estimate::kFeasible;
   std::string parameters_dir;          ///< default: models/ident
+  /// Which parameter files: <arm><suffix>.yaml. The default files were identified with viscous
+  /// and Coulomb friction, so that the viscous coefficients do not absorb the dry friction.
+  std::string parameters_suffix = "_coulomb";
+  /// Keep only viscous friction in the controllers' model (the paper: Coulomb and stiction
+  /// compensation injects energy). The identified Coulomb coefficients are dropped.
+  bool viscous_only = true;
 };
 
 class Bilateral {

@@ -41,7 +41,9 @@ using RegressorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Ei
 
 class Regressor {
  public:
+  /// Keeps a reference to `model`, which must outlive the regressor.
   Regressor(const RobotModel& model, RegressorOptions options);
+  Regressor(RobotModel&&, RegressorOptions) = delete;
   const RobotModel& model() const noexcept { return model_; }
   const RegressorOptions& options() const noexcept { return options_; }
   int dof() const noexcept { return model_.dof(); }

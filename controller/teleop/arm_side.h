@@ -59,6 +59,7 @@ class ArmSide {
  public:
   /// `model` and `params` (the identified parameters) must outlive the side.
   ArmSide(const RobotModel& model, const DynamicParameters& params, const ArmSideConfig& config, double period);
+  ArmSide(RobotModel&&, const DynamicParameters&, const ArmSideConfig&, double) = delete;
 
   /// One cycle. `other` is the message received this cycle, or null. Writes the torque to
   /// apply (zero after a fault: the backend must hold) and the outgoing message. Returns kOk,

@@ -14,6 +14,7 @@ class JointHoldController {
   /// Throws ConfigError if q_ref or the gains do not match the model's dof.
   JointHoldController(const RobotModel& model, const PidGains& gains, const JointVector& q_ref,
                       double period);
+  JointHoldController(RobotModel&&, const PidGains&, const JointVector&, double) = delete;
   /// One cycle: torque from the measured state. Real-time safe; on a bad state returns its
   /// Status with tau = 0.
   Status Update(const ArmState& state, JointVector* tau) noexcept;

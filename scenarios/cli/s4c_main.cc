@@ -291,7 +291,8 @@ int Identify(const std::string& scene, const IdentifyArgs& a) {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::fprintf(stderr, "[%s %6.1f s] %s\n", arm.c_str(), t, stage.c_str());
     }));
-    const std::string file = (fs::path(params_dir) / (arm + ".yaml")).string();
+    const std::string suffix = results.back().regressor_options.coulomb ? "_coulomb" : "";
+    const std::string file = (fs::path(params_dir) / (arm + suffix + ".yaml")).string();
     WriteParameterFile(file, results.back());
     files.push_back(file);
   }

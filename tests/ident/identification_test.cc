@@ -162,7 +162,8 @@ TEST_F(RealisticPlant, FeasibleEstimateIsPhysicalAndFitsAsWellAsOls) {
     const JointVector d = MeanNrmse(r, true) - MeanNrmse(r, false);
     EXPECT_LE(d.maxCoeff(), 0.5) << r.arm << ": feasible NRMSE more than 0.5 points above OLS";
     // Friction estimates are non-negative by construction.
-    Regressor regressor(RobotModel::FromUrdfFile(r.urdf, LoadArmFile(ModelFile("wam/" + r.arm + ".yaml")).chain), {});
+    const RobotModel model = RobotModel::FromUrdfFile(r.urdf, LoadArmFile(ModelFile("wam/" + r.arm + ".yaml")).chain);
+    Regressor regressor(model, {});
     EXPECT_GE(regressor.FromStandard(r.feasible.pi).viscous.minCoeff(), 0.0);
   }
   // How often OLS alone is unphysical (reported, not required).

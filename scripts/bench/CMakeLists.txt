@@ -11,3 +11,6 @@ target_link_libraries(bench_dynamics PRIVATE s4c::scenarios benchmark::benchmark
 
 add_executable(bench_identification bench_identification.cc)
 target_link_libraries(bench_identification PRIVATE s4c::scenarios benchmark::benchmark s4c_warnings)
+
+add_executable(bench_bilateral_cycle bench_bilateral_cycle.cc)
+target_link_libraries(bench_bilateral_cycle PRIVATE s4c::scenarios s4c_warnings)

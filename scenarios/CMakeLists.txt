@@ -8,11 +8,12 @@ add_library(s4c_scenarios
   parameter_file.cc
   bilateral.cc
   experiments.cc
+  evaluation.cc
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios
   PUBLIC s4c::sim s4c::controller
-  PRIVATE yaml-cpp s4c_warnings)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json s4c_warnings)
 target_compile_definitions(s4c_scenarios PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}")
 
 add_executable(s4c cli/s4c_main.cc)

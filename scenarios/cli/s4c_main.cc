@@ -3,6 +3,7 @@
 #include "controller/model/dynamics.h"
 #include "scenarios/config.h"
 #include "scenarios/hold_run.h"
+#include "scenarios/evaluation.h"
 #include "scenarios/identification_report.h"
 #include "scenarios/parameter_file.h"
 #include "sim/mjcf_from_urdf.h"
@@ -305,6 +306,36 @@ int Identify(const std::string& scene, const IdentifyArgs& a) {
   return 0;
 }
 
+int Evaluate(const std::vector<std::string>& files, const std::string& out, int trials, double duration,
+             const std::string& controllers) {
+  std::vector<ExperimentConfig> experiments;
+  for (const auto& f : files) {
+    ExperimentConfig e = LoadExperiment(ModelPath(f));
+    if (trials > 0) e.trials = trials;
+    if (duration > 0) e.duration = duration;
+    if (!controllers.empty()) {
+      e.controllers.clear();
+      std::string s = controllers;
+      for (char& c : s)
+        if (c == ',') c = ' ';
+      std::istringstream in(s);
+      for (std::string c; in >> c;) e.controllers.push_back(c);
+    }
+    e.Validate();
+    experiments.push_back(e);
+  }
+  const EvaluationResult r = RunEvaluation(experiments, out, [](int done, int total, const std::string& label) {
+    std::fprintf(stderr, "\r  %3d/%d %-48s", done, total, label.c_str());
+    std::fflush(stderr);
+  });
+  std::fprintf(stderr, "\n");
+  const std::string note = WriteEvaluationReport(out, r);
+  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+  std::printf("evaluated %zu experiments in %.1f s; wrote %s/report.md, metrics.json, trials/\n", experiments.size(),
+              r.wall_seconds, out.c_str());
+  return 0;
+}
+
 // --- scenes ---------------------------------------------------------------------------------
 
 struct SceneArgs {
@@ -485,6 +516,17 @@ int main(int argc, char** argv) {
   identify->add_option("--out", ia.out, "report folder")->capture_default_str();
   identify->add_option("--params-dir", ia.params_dir, "where to write <arm>.yaml (default: models/ident)");
 
+  CLI::App* evaluate = app.add_subcommand("evaluate", "every controller on every trial of the scenario files: metrics, report, bar charts");
+  std::vector<std::string> eval_files{"../scenarios/free_motion.yaml", "../scenarios/hard_contact.yaml"};
+  std::string eval_out = "results/evaluate", eval_controllers;
+  int eval_trials = 0;
+  double eval_duration = 0;
+  evaluate->add_option("scenarios", eval_files, "scenario files (default: free motion and hard contact)");
+  evaluate->add_option("--out", eval_out, "results folder")->capture_default_str();
+  evaluate->add_option("--trials", eval_trials, "override the trials per magnitude");
+  evaluate->add_option("--duration", eval_duration, "override the trial length [s]");
+  evaluate->add_option("--controllers", eval_controllers, "comma-separated subset, e.g. 2c-GC,4c-DC");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (info->parsed()) return ModelInfo(info_args, info_json);
@@ -492,6 +534,7 @@ int main(int argc, char** argv) {
     if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix);
     if (base_params->parsed()) return BaseParams(base_args, terms, base_json);
     if (identify->parsed()) return Identify(identify_scene.scene, ia);
+    if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_trials, eval_duration, eval_controllers);
     if (render->parsed()) return Render(render_args, render_out, q_leader, q_follower);
     if (run->parsed()) return Run(run_args, duration, run_out);
   } catch (const std::exception& e) {

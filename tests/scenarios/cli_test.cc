@@ -128,3 +128,23 @@ TEST(Cli, RunWritesLogsMetricsRendersAndAReport) {
 
 }  // namespace
 }  // namespace s4c
+
+namespace s4c {
+namespace {
+
+TEST(Cli, EvaluateWritesMetricsReportAndTrialLogs) {
+  const fs::path dir = TempDir("evaluate");
+  const Result r = S4c("evaluate --trials 1 --duration 1 --controllers 2c-GC,4c-DC --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto metrics = nlohmann::json::parse(std::ifstream(dir / "metrics.json"));
+  EXPECT_EQ(metrics["experiments"]["free_motion"]["trials"].size(), 4u);  // 2 controllers x 2 magnitudes
+  EXPECT_EQ(metrics["experiments"]["hard_contact"]["trials"].size(), 4u);
+  EXPECT_TRUE(fs::exists(dir / "report.md"));
+  EXPECT_TRUE(fs::exists(dir / "trials" / "hard_contact" / "4c-DC_m1_t0.csv"));
+  const Result bad = S4c("evaluate --controllers 2c-GC,9c-XX --out " + dir.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("9c-XX"), std::string::npos) << bad.out;
+}
+
+}  // namespace
+}  // namespace s4c

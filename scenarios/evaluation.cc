@@ -1,0 +1,171 @@
+#include "scenarios/evaluation.h"
+
+#include "scenarios/config.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace s4c::scenarios {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+EvaluationResult RunEvaluation(const std::vector<ExperimentConfig>& experiments, const std::string& out,
+                               const std::function<void(int, int, const std::string&)>& progress) {
+  EvaluationResult r;
+  r.experiments = experiments;
+  int total = 0, done = 0;
+  for (const auto& e : experiments) total += static_cast<int>(e.controllers.size()) * e.magnitudes() * e.trials;
+  const auto start = std::chrono::steady_clock::now();
+  for (const auto& e : experiments) {
+    r.trials.emplace_back();
+    const fs::path dir = fs::path(out) / "trials" / e.name;
+    if (!out.empty()) fs::create_directories(dir);
+    for (const auto& c : e.controllers)
+      for (int m = 0; m < e.magnitudes(); ++m)
+        for (int t = 0; t < e.trials; ++t) {
+          const TrialLog log = RunTrial(e, c, m, t);
+          TrialMetrics metrics = Score(e, log);
+          metrics.controller = c;
+          metrics.magnitude = m;
+          metrics.trial = t;
+          const std::string label = e.name + "/" + c + "_m" + std::to_string(m) + "_t" + std::to_string(t);
+          if (!out.empty()) log.WriteCsv((dir / (c + "_m" + std::to_string(m) + "_t" + std::to_string(t) + ".csv")).string());
+          r.trials.back().push_back(metrics);
+          if (progress) progress(++done, total, label);
+        }
+  }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+namespace {
+
+json ToJson(const JointVector& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(std::isfinite(v(i)) ? json(v(i)) : json(nullptr));
+  return a;
+}
+
+struct Metric {
+  const char* key;
+  const char* title;
+  const char* unit;
+  JointVector TrialMetrics::*field;
+  const char* ideal;
+};
+
+const std::vector<Metric>& Metrics(ExperimentKind kind) {
+  static const std::vector<Metric> free_motion = {
+      {"tracking_nrmse", "Free-motion position tracking NRMSE(q_f, q_l)", "%", &TrialMetrics::tracking_nrmse, "0"},
+      {"leader_impedance", "Leader impedance RMS(tau_h_hat) / RMS(q_l - q_l(0))", "N m/rad", &TrialMetrics::leader_impedance, "0"},
+      {"estimation_nrmse_leader", "Leader estimation NRMSE(tau_h_hat, tau_h)", "%", &TrialMetrics::estimation_nrmse_leader, "0"}};
+  static const std::vector<Metric> hard_contact = {
+      {"force_tracking_nrmse", "Hard-contact force tracking NRMSE(tau_e_hat, tau_h_hat)", "%", &TrialMetrics::force_tracking_nrmse, "0"},
+      {"z11", "Maximum transmittable impedance Z11 = RMS(tau_h_hat) / RMSE(q_l - q_f)", "N m/rad", &TrialMetrics::z11, "infinity"},
+      {"estimation_nrmse_follower", "Follower estimation NRMSE(tau_e_hat, tau_e)", "%", &TrialMetrics::estimation_nrmse_follower, "0"}};
+  return kind == ExperimentKind::kFreeMotion ? free_motion : hard_contact;
+}
+
+std::vector<double> Values(const std::vector<TrialMetrics>& trials, const std::string& controller, JointVector TrialMetrics::*f,
+                           int joint) {
+  std::vector<double> v;
+  for (const auto& t : trials)
+    if (t.controller == controller && (t.*f).size() > joint && std::isfinite((t.*f)(joint))) v.push_back((t.*f)(joint));
+  return v;
+}
+
+void MeanStd(const std::vector<double>& v, double* m, double* s) {
+  double a = 0;
+  for (double x : v) a += x;
+  *m = v.empty() ? std::nan("") : a / v.size();
+  double b = 0;
+  for (double x : v) b += (x - *m) * (x - *m);
+  *s = v.size() > 1 ? std::sqrt(b / (v.size() - 1)) : 0.0;
+}
+
+std::string F(double v) {
+  char b[32];
+  if (!std::isfinite(v)) return "n/a";
+  std::snprintf(b, sizeof(b), std::fabs(v) >= 100 ? "%.0f" : "%.3g", v);
+  return b;
+}
+
+}  // namespace
+
+std::string WriteEvaluationReport(const std::string& out, const EvaluationResult& r) {
+  fs::create_directories(out);
+  json j;
+  j["wall_seconds"] = r.wall_seconds;
+  std::ostringstream md;
+  md << "# Transparency evaluation\n\n"
+     << "Every controller on every trial of the scenario files, scored with the metric definitions of "
+        "evaluation.md. Cells: mean (std) over magnitudes x trials; `*` marks a difference from 4c-DC with "
+        "p < 0.05 (Welch's t-test). Joints 2 and 4 are the paper's headline joints. Faulted trials are counted; "
+        "their metrics describe a run whose supervisor stopped the arm.\n\n";
+  for (size_t e = 0; e < r.experiments.size(); ++e) {
+    const ExperimentConfig& ex = r.experiments[e];
+    const auto& trials = r.trials[e];
+    json& je = j["experiments"][ex.name];
+    je["file"] = ex.file;
+    for (const auto& t : trials) {
+      json jt = {{"controller", t.controller}, {"magnitude", t.magnitude}, {"trial", t.trial}, {"faults", t.faults}};
+      for (const Metric& m : Metrics(ex.kind)) jt[m.key] = ToJson(t.*m.field);
+      if (ex.kind == ExperimentKind::kHardContact) jt["scale_mean_newton"] = t.scale_mean_newton;
+      je["trials"].push_back(jt);
+    }
+    md << "## " << ex.name << " (`" << ex.file << "`)\n\n"
+       << ex.magnitudes() << " magnitudes x " << ex.trials << " trials of " << ex.duration << " s per controller; Cf = "
+       << ex.force_gain << ", alpha = " << ex.acceleration_scale << ".\n\n";
+    // Faults per controller.
+    md << "| controller | trials with a fault |\n|---|---|\n";
+    for (const auto& c : ex.controllers) {
+      int n = 0, f = 0;
+      for (const auto& t : trials)
+        if (t.controller == c) {
+          ++n;
+          f += t.faults > 0;
+        }
+      md << "| " << c << " | " << f << " of " << n << " |\n";
+    }
+    md << "\n";
+    for (const Metric& m : Metrics(ex.kind)) {
+      md << "### " << m.title << " [" << m.unit << "], ideal " << m.ideal << "\n\n| controller | J1 | J2 | J3 | J4 |\n|---|---|---|---|---|\n";
+      for (const auto& c : ex.controllers) {
+        md << "| " << c << " |";
+        json& jm = je["summary"][m.key][c];
+        for (int joint = 0; joint < 4; ++joint) {
+          const std::vector<double> v = Values(trials, c, m.field, joint);
+          double mean, std;
+          MeanStd(v, &mean, &std);
+          const double p = c == "4c-DC" ? 1.0 : WelchP(v, Values(trials, "4c-DC", m.field, joint));
+          md << " " << F(mean) << " (" << F(std) << ")" << (p < 0.05 ? " *" : "") << " |";
+          jm["mean"].push_back(std::isfinite(mean) ? json(mean) : json(nullptr));
+          jm["std"].push_back(std);
+          jm["p_vs_4c_dc"].push_back(p);
+        }
+        md << "\n";
+      }
+      md << "\n";
+      if (std::string(m.key).find("estimation") == std::string::npos)
+        md << "![" << m.key << "](" << ex.name << "_" << m.key << ".png)\n\n";
+    }
+  }
+  md << "Wall time of the whole evaluation: " << F(r.wall_seconds) << " s.\n";
+  std::ofstream(fs::path(out) / "metrics.json") << j.dump(1) << "\n";
+  std::ofstream(fs::path(out) / "report.md") << md.str();
+  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  if (std::system((py + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) != 0)
+    return py + " with matplotlib not found: bar charts skipped";
+  const std::string script = (fs::path(ModelsDir()).parent_path() / "scripts" / "plot_evaluation.py").string();
+  const std::string cmd = py + " '" + script + "' '" + (fs::path(out) / "metrics.json").string() + "' '" + out + "'";
+  return std::system(cmd.c_str()) == 0 ? "" : "bar charts failed: " + cmd;
+}
+
+}  // namespace s4c::scenarios

@@ -168,4 +168,70 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
   return std::system(cmd.c_str()) == 0 ? "" : "bar charts failed: " + cmd;
 }
 
+std::vector<SweepPoint> RunSweep(const ExperimentConfig& experiment, const std::string& controller,
+                                 const std::string& parameter, const std::vector<double>& values, int magnitude,
+                                 const std::function<void(int, int)>& progress) {
+  if (parameter != "cf" && parameter != "alpha")
+    throw ConfigError("sweep: parameter: expected cf or alpha, found '" + parameter + "'");
+  if (magnitude < 0 || magnitude >= experiment.magnitudes())
+    throw ConfigError("sweep: magnitude " + std::to_string(magnitude) + " outside 0.." + std::to_string(experiment.magnitudes() - 1));
+  std::vector<SweepPoint> points;
+  for (size_t i = 0; i < values.size(); ++i) {
+    ExperimentConfig e = experiment;
+    (parameter == "cf" ? e.force_gain : e.acceleration_scale) = values[i];
+    e.Validate();
+    SweepPoint p;
+    p.value = values[i];
+    p.metrics = Score(e, RunTrial(e, controller, magnitude, 0));
+    p.metrics.controller = controller;
+    points.push_back(p);
+    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(values.size()));
+  }
+  return points;
+}
+
+std::string WriteSweepReport(const std::string& out, const ExperimentConfig& e, const std::string& controller,
+                             const std::string& parameter, const std::vector<SweepPoint>& points) {
+  fs::create_directories(out);
+  const std::string base = (fs::path(out) / ("sweep_" + parameter)).string();
+  {
+    std::ofstream csv(base + ".csv");
+    csv << parameter << ",stable,faults,max_position_error_rad,min_energy_J";
+    for (int j = 1; j <= 4; ++j) csv << ",z11_" << j;
+    csv << "\n";
+    for (const auto& p : points) {
+      const auto& m = p.metrics;
+      csv << p.value << "," << m.stable() << "," << m.faults << "," << m.max_position_error << "," << m.min_energy;
+      for (int j = 0; j < 4; ++j) csv << "," << (m.z11.size() > j ? m.z11(j) : std::nan(""));
+      csv << "\n";
+    }
+  }
+  std::ostringstream md;
+  const char* label = parameter == "cf" ? "Cf" : "alpha";
+  md << "## Sweep of " << label << ": " << controller << " on " << e.name << " (magnitude 0, trial 0)\n\n"
+     << "Stable: no supervisor fault and |q_l - q_f| < 0.5 rad. Passive: the energy the two-port absorbed, "
+        "integral(tau_h dq_l - tau_e dq_f) dt with the true torques, never drops below -0.05 J.\n\n"
+     << "| " << label << " | stable | passive | min energy [J] | Z11 J2 [N m/rad] |"
+     << (parameter == "cf" ? " Cp/(1-Cf) |" : "") << "\n|---|---|---|---|---|" << (parameter == "cf" ? "---|" : "") << "\n";
+  double first_unstable = std::nan(""), first_active = std::nan("");
+  for (const auto& p : points) {
+    const auto& m = p.metrics;
+    const bool passive = m.min_energy > -0.05;
+    if (!m.stable() && std::isnan(first_unstable)) first_unstable = p.value;
+    if (!passive && std::isnan(first_active)) first_active = p.value;
+    md << "| " << F(p.value) << " | " << (m.stable() ? "yes" : "**no**") << " | " << (passive ? "yes" : "**no**") << " | "
+       << F(m.min_energy) << " | " << (m.z11.size() > 1 ? F(m.z11(1)) : "n/a") << " |";
+    if (parameter == "cf") md << " " << (p.value < 1 ? F(1000.0 / (1 - p.value)) : "inf") << " |";
+    md << "\n";
+  }
+  md << "\nFirst unstable value: " << (std::isnan(first_unstable) ? "none in the range" : F(first_unstable))
+     << "; first non-passive value: " << (std::isnan(first_active) ? "none in the range" : F(first_active)) << ".\n";
+  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string script = (fs::path(ModelsDir()).parent_path() / "scripts" / "plot_sweep.py").string();
+  if (std::system((py + " '" + script + "' '" + base + ".csv' '" + base + ".png' > /dev/null 2>&1").c_str()) == 0)
+    md << "\n![sweep](" << fs::path(base).filename().string() << ".png)\n";
+  std::ofstream(base + ".md") << md.str();
+  return md.str();
+}
+
 }  // namespace s4c::scenarios

@@ -26,4 +26,21 @@ EvaluationResult RunEvaluation(const std::vector<ExperimentConfig>& experiments,
 /// available. Returns a note about the plots (empty when they were drawn).
 std::string WriteEvaluationReport(const std::string& out, const EvaluationResult& result);
 
+/// One value of a swept controller parameter.
+struct SweepPoint {
+  double value = 0;
+  TrialMetrics metrics;
+};
+
+/// Runs `controller` on trial 0 of magnitude `magnitude` of `experiment` for each value of
+/// `parameter` ("cf" = force gain, "alpha" = acceleration scale).
+std::vector<SweepPoint> RunSweep(const ExperimentConfig& experiment, const std::string& controller,
+                                 const std::string& parameter, const std::vector<double>& values, int magnitude,
+                                 const std::function<void(int, int)>& progress = {});
+
+/// Writes sweep_<parameter>.csv, sweep_<parameter>.md (where stability and passivity end, Z11
+/// against Cp / (1 - Cf)) and a plot when matplotlib is available. Returns the Markdown.
+std::string WriteSweepReport(const std::string& out, const ExperimentConfig& experiment, const std::string& controller,
+                             const std::string& parameter, const std::vector<SweepPoint>& points);
+
 }  // namespace s4c::scenarios

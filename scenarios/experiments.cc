@@ -173,7 +173,7 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
 
   const size_t cycles = static_cast<size_t>(std::lround(config.duration / world.control_period()));
   TrialLog log;
-  for (auto* v : {&log.q_l, &log.q_f, &log.tau_h_hat, &log.tau_e_hat, &log.tau_h_true, &log.tau_e_true}) v->reserve(cycles);
+  for (auto* v : {&log.q_l, &log.q_f, &log.dq_l, &log.dq_f, &log.tau_h_hat, &log.tau_e_hat, &log.tau_h_true, &log.tau_e_true}) v->reserve(cycles);
   log.t.reserve(cycles);
   log.scale_newton.reserve(cycles);
   // Operator torque phases differ per trial.
@@ -192,6 +192,8 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
     log.t.push_back(t);
     log.q_l.push_back(leader.TrueQ());
     log.q_f.push_back(follower.TrueQ());
+    log.dq_l.push_back(leader.TrueDq());
+    log.dq_f.push_back(follower.TrueDq());
     log.tau_h_hat.push_back(-system.leader().tau_ext());
     log.tau_e_hat.push_back(system.follower().tau_ext());
     if (contact) {
@@ -239,6 +241,13 @@ TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log) {
     return std::sqrt(s / std::max<size_t>(1, n - begin));
   };
   const int dof = 4;
+  double energy = 0;
+  for (size_t k = 0; k < n; ++k) {
+    energy += 0.002 * (log.tau_h_true[k].dot(log.dq_l[k]) - log.tau_e_true[k].dot(log.dq_f[k]));
+    m.min_energy = std::min(m.min_energy, energy);
+    const double e = (log.q_l[k] - log.q_f[k]).cwiseAbs().maxCoeff();
+    m.max_position_error = std::isfinite(e) ? std::max(m.max_position_error, e) : 1e9;
+  }
   if (config.kind == ExperimentKind::kFreeMotion) {
     m.tracking_nrmse = Nrmse(log.q_f, log.q_l, from);
     m.leader_impedance.resize(dof);

@@ -57,7 +57,7 @@ ExperimentConfig LoadExperiment(const std::string& path);
 /// One trial's signals, one row per 2 ms cycle (true positions; estimates as the sides see them).
 struct TrialLog {
   std::vector<double> t;
-  std::vector<JointVector> q_l, q_f, tau_h_hat, tau_e_hat, tau_h_true, tau_e_true;
+  std::vector<JointVector> q_l, q_f, dq_l, dq_f, tau_h_hat, tau_e_hat, tau_h_true, tau_e_true;
   std::vector<double> scale_newton;  ///< kitchen-scale reading (hard contact) [N], 0.1 g resolution
   int faults = 0;
   void WriteCsv(const std::string& path) const;
@@ -73,7 +73,14 @@ struct TrialMetrics {
   JointVector z11;                 ///< hard contact [N m / rad]
   JointVector estimation_nrmse_leader, estimation_nrmse_follower;  ///< [%] (NaN where the truth is flat)
   double scale_mean_newton = 0;    ///< hard contact, steady window
+  /// Passivity of the teleoperator two-port: the smallest value over the trial of the energy
+  /// it has absorbed, E(t) = integral(tau_h . dq_l - tau_e . dq_f) dt with the true torques
+  /// [J]. Negative: it gave out more energy than it took in.
+  double min_energy = 0;
+  double max_position_error = 0;   ///< max |q_l - q_f| over the trial [rad]
   int faults = 0;
+  /// Stable: no fault and the arms stayed together (max |q_l - q_f| < 0.5 rad).
+  bool stable() const { return faults == 0 && max_position_error < 0.5; }
 };
 
 /// Runs one trial of `controller`. Real-time rules hold inside the loop; the log is preallocated.

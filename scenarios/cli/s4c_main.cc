@@ -336,6 +336,20 @@ int Evaluate(const std::vector<std::string>& files, const std::string& out, int 
   return 0;
 }
 
+int Sweep(const std::string& file, const std::string& parameter, const std::string& values_text,
+          const std::string& controller, int magnitude, const std::string& out) {
+  const ExperimentConfig e = LoadExperiment(ModelPath(file));
+  const JointVector parsed = ParseVector(values_text, "--values");
+  std::vector<double> values(parsed.data(), parsed.data() + parsed.size());
+  const auto points = RunSweep(e, controller, parameter, values, magnitude, [](int done, int total) {
+    std::fprintf(stderr, "\r  %d/%d", done, total);
+    std::fflush(stderr);
+  });
+  std::fprintf(stderr, "\n");
+  std::printf("%s", WriteSweepReport(out, e, controller, parameter, points).c_str());
+  return 0;
+}
+
 // --- scenes ---------------------------------------------------------------------------------
 
 struct SceneArgs {
@@ -527,6 +541,18 @@ int main(int argc, char** argv) {
   evaluate->add_option("--duration", eval_duration, "override the trial length [s]");
   evaluate->add_option("--controllers", eval_controllers, "comma-separated subset, e.g. 2c-GC,4c-DC");
 
+  CLI::App* sweep = app.add_subcommand("sweep", "sweep Cf or alpha on a scenario: where stability and passivity end");
+  std::string sweep_file = "../scenarios/hard_contact.yaml", sweep_param = "cf", sweep_controller = "4c-DC",
+              sweep_out = "results/sweep", sweep_values = "0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0";
+  int sweep_magnitude = 0;
+  sweep->add_option("--scenario", sweep_file, "scenario file")->capture_default_str();
+  sweep->add_option("--parameter", sweep_param, "cf (force gain) or alpha (acceleration scale)")
+      ->check(CLI::IsMember({"cf", "alpha"}))->capture_default_str();
+  sweep->add_option("--values", sweep_values, "comma-separated values")->capture_default_str();
+  sweep->add_option("--controller", sweep_controller, "architecture")->capture_default_str();
+  sweep->add_option("--magnitude", sweep_magnitude, "magnitude index of the scenario")->capture_default_str();
+  sweep->add_option("--out", sweep_out, "results folder")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (info->parsed()) return ModelInfo(info_args, info_json);
@@ -534,6 +560,7 @@ int main(int argc, char** argv) {
     if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix);
     if (base_params->parsed()) return BaseParams(base_args, terms, base_json);
     if (identify->parsed()) return Identify(identify_scene.scene, ia);
+    if (sweep->parsed()) return Sweep(sweep_file, sweep_param, sweep_values, sweep_controller, sweep_magnitude, sweep_out);
     if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_trials, eval_duration, eval_controllers);
     if (render->parsed()) return Render(render_args, render_out, q_leader, q_follower);
     if (run->parsed()) return Run(run_args, duration, run_out);

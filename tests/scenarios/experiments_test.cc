@@ -124,3 +124,24 @@ TEST_F(HardContact, ForceFeedbackDoublesTheTransmittableImpedance) {
 
 }  // namespace
 }  // namespace s4c::scenarios
+
+#include "scenarios/evaluation.h"
+
+namespace s4c::scenarios {
+namespace {
+
+// The paper: Cf = 0.5 passive, Cf = 1 unstable; raw accelerations (alpha = 1) unstable.
+TEST(Sweeps, StabilityAndPassivityLimitsOnHardContact) {
+  ExperimentConfig e = LoadExperiment(ScenarioFile("hard_contact.yaml"));
+  const auto cf = RunSweep(e, "4c-DC", "cf", {0.5, 1.0}, 1);
+  EXPECT_TRUE(cf[0].metrics.stable());
+  EXPECT_GT(cf[0].metrics.min_energy, -0.05);
+  EXPECT_FALSE(cf[1].metrics.stable());
+  const auto alpha = RunSweep(e, "4c-DC", "alpha", {0.25, 1.0}, 1);
+  EXPECT_TRUE(alpha[0].metrics.stable());
+  EXPECT_FALSE(alpha[1].metrics.stable());
+  EXPECT_THROW(RunSweep(e, "4c-DC", "kp", {1.0}, 0), ConfigError);
+}
+
+}  // namespace
+}  // namespace s4c::scenarios

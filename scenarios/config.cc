@@ -88,6 +88,16 @@ std::string ModelPath(const std::string& relative) {
   return (fs::path(ModelsDir()) / p).string();
 }
 
+std::vector<std::string> SplitList(const std::string& text) {
+  std::string s = text;
+  for (char& c : s)
+    if (c == ',') c = ' ';
+  std::istringstream in(s);
+  std::vector<std::string> items;
+  for (std::string item; in >> item;) items.push_back(item);
+  return items;
+}
+
 JointVector ParseVector(const std::string& text, const std::string& what) {
   std::string s = text;
   for (char& c : s)

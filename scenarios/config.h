@@ -10,6 +10,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace s4c::scenarios {
 
@@ -35,6 +36,9 @@ sim::SceneConfig LoadScene(const std::string& path);
 std::string ModelsDir();
 /// `relative` resolved against ModelsDir() unless it is absolute or exists as given.
 std::string ModelPath(const std::string& relative);
+
+/// Splits "a,b,c" or "a b c" into its items.
+std::vector<std::string> SplitList(const std::string& text);
 
 /// Parses "a,b,c" or "a b c" into a vector. Throws ConfigError naming `what`.
 JointVector ParseVector(const std::string& text, const std::string& what);

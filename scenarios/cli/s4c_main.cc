@@ -86,19 +86,10 @@ struct ModelArgs {
       chain.tip_link = leaves[0];
     }
     if (!controlled.empty()) {
-      chain.controlled_joints.clear();
-      std::string s = controlled;
-      for (char& c : s)
-        if (c == ',') c = ' ';
-      std::istringstream in(s);
-      for (std::string j; in >> j;) chain.controlled_joints.push_back(j);
+      chain.controlled_joints = SplitList(controlled);
     }
     if (!locked.empty()) {
-      std::string s = locked;
-      for (char& c : s)
-        if (c == ',') c = ' ';
-      std::istringstream in(s);
-      for (std::string item; in >> item;) {
+      for (const std::string& item : SplitList(locked)) {
         const auto eq = item.find('=');
         if (eq == std::string::npos)
           throw ConfigError("--lock: expected name=position, found '" + item + "'");
@@ -314,12 +305,7 @@ int Evaluate(const std::vector<std::string>& files, const std::string& out, int 
     if (trials > 0) e.trials = trials;
     if (duration > 0) e.duration = duration;
     if (!controllers.empty()) {
-      e.controllers.clear();
-      std::string s = controllers;
-      for (char& c : s)
-        if (c == ',') c = ' ';
-      std::istringstream in(s);
-      for (std::string c; in >> c;) e.controllers.push_back(c);
+      e.controllers = SplitList(controllers);
     }
     e.Validate();
     experiments.push_back(e);

@@ -135,6 +135,14 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
       md << "| " << c << " | " << f << " of " << n << " |\n";
     }
     md << "\n";
+    for (const auto& c : ex.controllers)
+      for (const auto& t : trials)
+        if (t.controller == c && !t.fault_description.empty()) {
+          md << "- first fault of " << c << " (magnitude " << t.magnitude << ", trial " << t.trial
+             << "): " << t.fault_description << "\n";
+          break;
+        }
+    md << "\n";
     for (const Metric& m : Metrics(ex.kind)) {
       md << "### " << m.title << " [" << m.unit << "], ideal " << m.ideal << "\n\n| controller | J1 | J2 | J3 | J4 |\n|---|---|---|---|---|\n";
       for (const auto& c : ex.controllers) {
@@ -156,6 +164,71 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
       if (std::string(m.key).find("estimation") == std::string::npos)
         md << "![" << m.key << "](" << ex.name << "_" << m.key << ".png)\n\n";
     }
+  }
+  // The paper's Table III and its claims, where both experiments ran.
+  const ExperimentConfig* fm = nullptr;
+  const ExperimentConfig* hc = nullptr;
+  const std::vector<TrialMetrics>* fmt = nullptr;
+  const std::vector<TrialMetrics>* hct = nullptr;
+  for (size_t e = 0; e < r.experiments.size(); ++e) {
+    if (r.experiments[e].kind == ExperimentKind::kFreeMotion) fm = &r.experiments[e], fmt = &r.trials[e];
+    if (r.experiments[e].kind == ExperimentKind::kHardContact) hc = &r.experiments[e], hct = &r.trials[e];
+  }
+  if (fm && hc) {
+    auto mean = [](const std::vector<TrialMetrics>& t, const std::string& c, JointVector TrialMetrics::*f, int joint) {
+      double m, s;
+      MeanStd(Values(t, c, f, joint), &m, &s);
+      return m;
+    };
+    auto cell = [&](const std::vector<TrialMetrics>& t, const std::string& c, JointVector TrialMetrics::*f, int joint) {
+      double m, s;
+      MeanStd(Values(t, c, f, joint), &m, &s);
+      return F(m) + " (" + F(s) + ")";
+    };
+    md << "## Table III: external-torque estimation NRMSE, mean (std) %\n\n"
+       << "Leader from free motion (truth: the applied operator torque), follower from hard contact (truth: the "
+          "contact torques).\n\n| controller | leader J2 | leader J4 | follower J2 | follower J4 |\n|---|---|---|---|---|\n";
+    for (const auto& c : fm->controllers)
+      md << "| " << c << " | " << cell(*fmt, c, &TrialMetrics::estimation_nrmse_leader, 1) << " | "
+         << cell(*fmt, c, &TrialMetrics::estimation_nrmse_leader, 3) << " | "
+         << cell(*hct, c, &TrialMetrics::estimation_nrmse_follower, 1) << " | "
+         << cell(*hct, c, &TrialMetrics::estimation_nrmse_follower, 3) << " |\n";
+    md << "\nThe paper reports mostly 1-13 %.\n\n## The paper's findings, checked (joint 2)\n\n| finding | sim | agrees |\n|---|---|---|\n";
+    auto claim = [&](const std::string& text, bool ok, const std::string& numbers) {
+      md << "| " << text << " | " << numbers << " | " << (ok ? "yes" : "**no**") << " |\n";
+    };
+    const auto track = &TrialMetrics::tracking_nrmse;
+    const auto imp = &TrialMetrics::leader_impedance;
+    const auto z11 = &TrialMetrics::z11;
+    const auto force = &TrialMetrics::force_tracking_nrmse;
+    auto m = [&](const std::vector<TrialMetrics>& t, const char* c, JointVector TrialMetrics::*f) { return mean(t, c, f, 1); };
+    claim("2c-DC tracks better than 2c-GC in free motion", m(*fmt, "2c-DC", track) < m(*fmt, "2c-GC", track),
+          F(m(*fmt, "2c-DC", track)) + " vs " + F(m(*fmt, "2c-GC", track)) + " %");
+    claim("2c-DC has lower leader impedance than 2c-GC", m(*fmt, "2c-DC", imp) < m(*fmt, "2c-GC", imp),
+          F(m(*fmt, "2c-DC", imp)) + " vs " + F(m(*fmt, "2c-GC", imp)) + " N m/rad");
+    claim("4c-GC has a much higher Z11 than 2c-GC", m(*hct, "4c-GC", z11) > 1.5 * m(*hct, "2c-GC", z11),
+          F(m(*hct, "4c-GC", z11)) + " vs " + F(m(*hct, "2c-GC", z11)) + " N m/rad");
+    claim("force feedback roughly doubles Z11 (Cp / (1 - Cf), Cf = 0.5)",
+          std::fabs(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11) - 1.0 / (1.0 - hc->force_gain)) < 0.25,
+          "ratio " + F(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11)));
+    bool best_track = true, best_imp = true, best_z11 = true;
+    for (const auto& c : fm->controllers)
+      if (c != "4c-DC") {
+        best_track = best_track && m(*fmt, "4c-DC", track) < mean(*fmt, c, track, 1);
+        best_imp = best_imp && m(*fmt, "4c-DC", imp) < mean(*fmt, c, imp, 1);
+        best_z11 = best_z11 && m(*hct, "4c-DC", z11) >= 0.98 * mean(*hct, c, z11, 1);
+      }
+    claim("4c-DC tracks best in free motion", best_track, F(m(*fmt, "4c-DC", track)) + " %");
+    claim("4c-DC has the lowest leader impedance", best_imp, F(m(*fmt, "4c-DC", imp)) + " N m/rad");
+    claim("4c-DC has the highest Z11", best_z11, F(m(*hct, "4c-DC", z11)) + " N m/rad");
+    claim("FF lowers the leader impedance", m(*fmt, "2c-GC-FF", imp) < m(*fmt, "2c-GC", imp),
+          F(m(*fmt, "2c-GC-FF", imp)) + " vs " + F(m(*fmt, "2c-GC", imp)));
+    claim("LFB lowers the leader impedance", m(*fmt, "2c-GC-LFB", imp) < m(*fmt, "2c-GC", imp),
+          F(m(*fmt, "2c-GC-LFB", imp)) + " vs " + F(m(*fmt, "2c-GC", imp)));
+    claim("FF degrades Z11 and force tracking in hard contact",
+          m(*hct, "2c-GC-FF", z11) < m(*hct, "2c-GC", z11) && m(*hct, "2c-GC-FF", force) > m(*hct, "2c-GC", force),
+          "Z11 " + F(m(*hct, "2c-GC-FF", z11)) + ", force " + F(m(*hct, "2c-GC-FF", force)) + " %");
+    md << "\nWhere the sim differs, `docs/teleoperation.md` gives the evidence and the mechanism.\n\n";
   }
   md << "Wall time of the whole evaluation: " << F(r.wall_seconds) << " s.\n";
   std::ofstream(fs::path(out) / "metrics.json") << j.dump(1) << "\n";

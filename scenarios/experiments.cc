@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <sstream>
 
 namespace s4c::scenarios {
 
@@ -188,7 +189,16 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
         human(j) = config.amplitudes[magnitude](j) * std::sin(2 * M_PI * config.frequencies(j) * t + phase(j));
       leader.SetExternalJointTorque(human);
     }
-    if (system.Cycle() == Status::kFault) ++log.faults;
+    if (system.Cycle() == Status::kFault) {
+      if (log.fault_cycle < 0) {
+        const ArmSide& side = system.leader().supervisor().faulted() ? system.leader() : system.follower();
+        log.fault_cycle = static_cast<long>(c);
+        log.fault_description = std::string(&side == &system.leader() ? "leader" : "follower") + ": " +
+                                ToString(side.supervisor().fault()) + " at joint " +
+                                std::to_string(side.supervisor().fault_joint() + 1) + ", t = " + std::to_string(t) + " s";
+      }
+      ++log.faults;
+    }
     log.t.push_back(t);
     log.q_l.push_back(leader.TrueQ());
     log.q_f.push_back(follower.TrueQ());
@@ -233,6 +243,17 @@ TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log) {
   const size_t n = log.t.size();
   const size_t from = std::min(n, static_cast<size_t>(std::lround(config.analysis_start / 0.002)));
   m.faults = log.faults;
+  if (log.fault_cycle >= 0) {
+    // The last records before the fault: how the arms moved apart.
+    std::ostringstream d;
+    d << log.fault_description << "; last records (t, q_l - q_f per joint):";
+    for (long k = std::max(0L, log.fault_cycle - 4); k <= log.fault_cycle; ++k) {
+      d << " [" << log.t[k];
+      for (int j = 0; j < 4; ++j) d << " " << log.q_l[k](j) - log.q_f[k](j);
+      d << "]";
+    }
+    m.fault_description = d.str();
+  }
   m.estimation_nrmse_leader = Nrmse(log.tau_h_hat, log.tau_h_true, from);
   m.estimation_nrmse_follower = Nrmse(log.tau_e_hat, log.tau_e_true, from);
   auto rms = [&](auto&& value, size_t begin, int j) {

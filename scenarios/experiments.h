@@ -59,7 +59,10 @@ struct TrialLog {
   std::vector<double> t;
   std::vector<JointVector> q_l, q_f, dq_l, dq_f, tau_h_hat, tau_e_hat, tau_h_true, tau_e_true;
   std::vector<double> scale_newton;  ///< kitchen-scale reading (hard contact) [N], 0.1 g resolution
-  int faults = 0;
+  int faults = 0;                    ///< cycles in which a side was faulted
+  /// The first fault: which side, why, at which joint and cycle (index into the records).
+  std::string fault_description;
+  long fault_cycle = -1;
   void WriteCsv(const std::string& path) const;
 };
 
@@ -79,6 +82,7 @@ struct TrialMetrics {
   double min_energy = 0;
   double max_position_error = 0;   ///< max |q_l - q_f| over the trial [rad]
   int faults = 0;
+  std::string fault_description;   ///< the first fault, with the last records before it
   /// Stable: no fault and the arms stayed together (max |q_l - q_f| < 0.5 rad).
   bool stable() const { return faults == 0 && max_position_error < 0.5; }
 };

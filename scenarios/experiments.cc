@@ -116,6 +116,7 @@ ExperimentConfig LoadExperiment(const std::string& path) {
     else if (v == "momentum_observer") c.estimator = EstimatorKind::kMomentumObserver;
     else throw ConfigError(Where(path, n, "estimator") + ": expected inverse_dynamics or momentum_observer, found '" + v + "'");
   }
+  if (root["estimate_low_pass"]) c.estimate_low_pass = Number(root["estimate_low_pass"], path, "estimate_low_pass");
   if (root["analysis_start"]) c.analysis_start = Number(root["analysis_start"], path, "analysis_start");
   if (root["seed"]) c.seed = static_cast<unsigned>(Number(root["seed"], path, "seed"));
   if (c.kind == ExperimentKind::kFreeMotion) {
@@ -162,6 +163,7 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
     s->feedforward_at = config.feedforward_at;
     s->estimator.kind = config.estimator;
     s->estimator.acceleration_scale = config.acceleration_scale;
+    s->estimator.output_low_pass = config.estimate_low_pass;
   }
   bc.link = config.link;
   Bilateral system(world, bc);

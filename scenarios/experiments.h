@@ -43,6 +43,7 @@ struct ExperimentConfig {
   double acceleration_scale = 0.25;
   FeedForwardAt feedforward_at = FeedForwardAt::kOtherArm;
   EstimatorKind estimator = EstimatorKind::kInverseDynamics;
+  double estimate_low_pass = 180.0;   ///< output low-pass of the external-torque estimates [rad/s]
   LinkConfig link;
   unsigned seed = 1;
 

@@ -10,7 +10,8 @@ controllers: [2c-GC, 2c-DC, 4c-GC, 4c-DC, 2c-GC-FF, 2c-GC-LFB]
 force_gain: 0.5          # Cf (Table II)
 acceleration_scale: 0.25 # alpha
 feedforward_at: other    # eq. 26; "own" = the paper's group's code
-estimator: inverse_dynamics
+estimator: inverse_dynamics  # or momentum_observer
+estimate_low_pass: 180.0  # rad/s, output low-pass of the estimates
 free_motion:
   # operator torque A_j sin(2 pi f_j t + phase) on J1..J4 [N m], one row per magnitude
   amplitudes:

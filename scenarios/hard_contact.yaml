@@ -11,7 +11,8 @@ controllers: [2c-GC, 2c-DC, 4c-GC, 4c-DC, 2c-GC-FF, 2c-GC-LFB]
 force_gain: 0.5
 acceleration_scale: 0.25
 feedforward_at: other
-estimator: inverse_dynamics
+estimator: inverse_dynamics  # or momentum_observer
+estimate_low_pass: 180.0  # rad/s, output low-pass of the estimates
 hard_contact:
   weights: [0.5, 1.0]            # kg (the 4-DOF WAM carries 4 kg)
   weight_link: wam_tool

@@ -85,7 +85,9 @@ std::string ModelsDir() {
 std::string ModelPath(const std::string& relative) {
   const fs::path p(relative);
   if (p.is_absolute() || fs::exists(p)) return p.string();
-  return (fs::path(ModelsDir()) / p).string();
+  const fs::path in_models = fs::path(ModelsDir()) / p;
+  const fs::path in_checkout = fs::path(ModelsDir()).parent_path() / p;  // e.g. scenarios/*.yaml
+  return (fs::exists(in_models) || !fs::exists(in_checkout) ? in_models : in_checkout).string();
 }
 
 std::vector<std::string> SplitList(const std::string& text) {

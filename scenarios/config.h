@@ -34,7 +34,8 @@ sim::SceneConfig LoadScene(const std::string& path);
 
 /// The models/ folder of this build (compiled in), or $S4C_MODELS if that is set.
 std::string ModelsDir();
-/// `relative` resolved against ModelsDir() unless it is absolute or exists as given.
+/// `relative` as given if it exists, else under ModelsDir(), else under the checkout that holds
+/// ModelsDir() (for scenarios/*.yaml).
 std::string ModelPath(const std::string& relative);
 
 /// Splits "a,b,c" or "a b c" into its items.

@@ -451,8 +451,8 @@ int main(int argc, char** argv) {
   using namespace s4c::scenarios;
   CLI::App app{"s4c: sensorless four-channel bilateral teleoperation testbed (Barrett WAMs, MuJoCo)"};
   app.require_subcommand(1);
-  app.footer("Model files are looked up relative to the working directory, then in models/ (" + ModelsDir() +
-             ", or $S4C_MODELS).");
+  app.footer("Model and scenario files are looked up relative to the working directory, then in models/ (" +
+             ModelsDir() + ", or $S4C_MODELS), then in the checkout holding it.");
 
   CLI::App* model = app.add_subcommand("model", "inspect a robot model (URDF or arm file)");
   model->require_subcommand(1);
@@ -517,7 +517,7 @@ int main(int argc, char** argv) {
   identify->add_option("--params-dir", ia.params_dir, "where to write <arm>.yaml (default: models/ident)");
 
   CLI::App* evaluate = app.add_subcommand("evaluate", "every controller on every trial of the scenario files: metrics, report, bar charts");
-  std::vector<std::string> eval_files{"../scenarios/free_motion.yaml", "../scenarios/hard_contact.yaml"};
+  std::vector<std::string> eval_files{"scenarios/free_motion.yaml", "scenarios/hard_contact.yaml"};
   std::string eval_out = "results/evaluate", eval_controllers;
   int eval_trials = 0;
   double eval_duration = 0;
@@ -528,7 +528,7 @@ int main(int argc, char** argv) {
   evaluate->add_option("--controllers", eval_controllers, "comma-separated subset, e.g. 2c-GC,4c-DC");
 
   CLI::App* sweep = app.add_subcommand("sweep", "sweep Cf or alpha on a scenario: where stability and passivity end");
-  std::string sweep_file = "../scenarios/hard_contact.yaml", sweep_param = "cf", sweep_controller = "4c-DC",
+  std::string sweep_file = "scenarios/hard_contact.yaml", sweep_param = "cf", sweep_controller = "4c-DC",
               sweep_out = "results/sweep", sweep_values = "0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0";
   int sweep_magnitude = 0;
   sweep->add_option("--scenario", sweep_file, "scenario file")->capture_default_str();

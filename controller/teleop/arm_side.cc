@@ -105,8 +105,11 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
       tau_e_.setZero(n);
     }
     Status s;
-    if (linked_ && DynamicsCompensated(a)) {
-      const bool at_other = config_.feedforward_at == FeedForwardAt::kOtherArm;
+    const bool at_other = config_.feedforward_at == FeedForwardAt::kOtherArm;
+    if (linked_ && DynamicsCompensated(a) && !at_other && estimator_.model_torque()) {
+      base_ = *estimator_.model_torque();  // ff at the own state is the estimator's model torque
+      s = Status::kOk;
+    } else if (linked_ && DynamicsCompensated(a)) {
       const JointVector& q = at_other ? other_.q : own.q;
       const JointVector& dq = at_other ? other_.dq : own.dq;
       scaled_ = config_.estimator.acceleration_scale * (at_other ? other_.ddq : estimator_.ddq());

@@ -146,9 +146,11 @@ World::World(const SceneConfig& config) : config_(config) {
   qfrc_contact_.assign(static_cast<size_t>(std::max(model_->nv, 1)), 0.0);
 }
 
-World::~World() {
-  if (data_) mj_deleteData(data_);
-  if (model_) mj_deleteModel(model_);
+World::~World() = default;
+
+World::MujocoOwner::~MujocoOwner() {
+  if (world->data_) mj_deleteData(world->data_);
+  if (world->model_) mj_deleteModel(world->model_);
 }
 
 SimArm& World::arm(const std::string& name) {

@@ -167,6 +167,12 @@ class World {
   SceneConfig config_;
   mjModel* model_ = nullptr;
   mjData* data_ = nullptr;
+  // Frees model_ and data_, also when the constructor throws half-way (a member's destructor
+  // runs then; the World's own would not).
+  struct MujocoOwner {
+    World* world;
+    ~MujocoOwner();
+  } mujoco_owner_{this};
   int substeps_ = 4;
   std::vector<std::unique_ptr<SimArm>> arms_;
   std::vector<std::pair<std::string, std::string>> generated_;

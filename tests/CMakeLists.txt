@@ -19,7 +19,12 @@ foreach(source ${S4C_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}"
                              S4C_S4C_BINARY="$<TARGET_FILE:s4c>")
   add_dependencies(${name} s4c)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(S4C_SANITIZE)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800 ENVIRONMENT
+                         "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/support/lsan.supp")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endforeach()
 
 # The URDFs are generated: fail if they and their generator drift apart.

@@ -2,6 +2,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(s4c_scenarios
   config.cc
+  yaml_fields.cc
   hold_run.cc
   identification.cc
   identification_report.cc

@@ -1,5 +1,7 @@
 #include "scenarios/config.h"
 
+#include "scenarios/yaml_fields.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -13,13 +15,8 @@
 
 namespace s4c::scenarios {
 namespace fs = std::filesystem;
+using namespace yaml;
 namespace {
-
-std::string Where(const std::string& file, const YAML::Node& node, const std::string& field) {
-  std::string s = file;
-  if (node.Mark().line >= 0) s += ":" + std::to_string(node.Mark().line + 1);
-  return s + ": " + field;
-}
 
 YAML::Node LoadYaml(const std::string& path) {
   if (!fs::exists(path)) throw ConfigError(path + ": file not found");
@@ -30,43 +27,6 @@ YAML::Node LoadYaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
-}
-
-YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& file,
-                    const std::string& context = "") {
-  const YAML::Node n = map[key];
-  if (!n) throw ConfigError(Where(file, map, context + key) + ": missing");
-  return n;
-}
-
-std::string String(const YAML::Node& n, const std::string& file, const std::string& field) {
-  if (!n.IsScalar()) throw ConfigError(Where(file, n, field) + ": expected a string");
-  return n.as<std::string>();
-}
-
-double Double(const YAML::Node& n, const std::string& file, const std::string& field) {
-  if (!n.IsScalar()) throw ConfigError(Where(file, n, field) + ": expected a number");
-  try {
-    const double v = n.as<double>();
-    if (!std::isfinite(v)) throw ConfigError(Where(file, n, field) + ": expected a finite number");
-    return v;
-  } catch (const YAML::Exception&) {
-    throw ConfigError(Where(file, n, field) + ": expected a number, found '" + n.as<std::string>() + "'");
-  }
-}
-
-JointVector Vector(const YAML::Node& n, const std::string& file, const std::string& field,
-                   int expected_size) {
-  if (!n.IsSequence()) throw ConfigError(Where(file, n, field) + ": expected a list of numbers");
-  if (expected_size >= 0 && static_cast<int>(n.size()) != expected_size)
-    throw ConfigError(Where(file, n, field) + ": expected " + std::to_string(expected_size) +
-                      " values (one per controlled joint), found " + std::to_string(n.size()));
-  if (n.size() > static_cast<size_t>(kMaxDof))
-    throw ConfigError(Where(file, n, field) + ": more than kMaxDof values");
-  JointVector v(static_cast<int>(n.size()));
-  for (size_t i = 0; i < n.size(); ++i)
-    v(static_cast<int>(i)) = Double(n[i], file, field + "[" + std::to_string(i) + "]");
-  return v;
 }
 
 std::string Resolve(const std::string& base_file, const std::string& relative) {

@@ -1,6 +1,7 @@
 #include "scenarios/experiments.h"
 
 #include "scenarios/config.h"
+#include "scenarios/yaml_fields.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -13,33 +14,13 @@
 
 namespace s4c::scenarios {
 
+using namespace yaml;
+
 namespace {
 
 constexpr double kGravity = 9.81;
 constexpr double kScaleResolution = 1e-4 * kGravity;  // 0.1 g in newtons
 constexpr double kPayloadLimit = 4.0;                 // kg, the 4-DOF WAM's
-
-std::string Where(const std::string& file, const YAML::Node& n, const std::string& field) {
-  return file + (n.Mark().line >= 0 ? ":" + std::to_string(n.Mark().line + 1) : "") + ": " + field;
-}
-
-double Number(const YAML::Node& n, const std::string& file, const std::string& field) {
-  try {
-    const double v = n.as<double>();
-    if (!std::isfinite(v)) throw ConfigError(Where(file, n, field) + ": expected a finite number");
-    return v;
-  } catch (const YAML::Exception&) {
-    throw ConfigError(Where(file, n, field) + ": expected a number");
-  }
-}
-
-JointVector Vector(const YAML::Node& n, const std::string& file, const std::string& field, int size) {
-  if (!n.IsSequence() || static_cast<int>(n.size()) != size)
-    throw ConfigError(Where(file, n, field) + ": expected a list of " + std::to_string(size) + " numbers");
-  JointVector v(size);
-  for (int i = 0; i < size; ++i) v(i) = Number(n[i], file, field + "[" + std::to_string(i) + "]");
-  return v;
-}
 
 }  // namespace
 
@@ -82,11 +63,7 @@ ExperimentConfig LoadExperiment(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
-  auto need = [&](const YAML::Node& map, const char* key, const std::string& ctx) {
-    const YAML::Node n = map[key];
-    if (!n) throw ConfigError(Where(path, map, ctx + key) + ": missing");
-    return n;
-  };
+  auto need = [&](const YAML::Node& map, const char* key, const std::string& ctx) { return Required(map, key, path, ctx); };
   ExperimentConfig c;
   c.file = path;
   c.name = need(root, "name", "").as<std::string>();
@@ -98,12 +75,12 @@ ExperimentConfig LoadExperiment(const std::string& path) {
   else
     throw ConfigError(Where(path, root["kind"], "kind") + ": expected free_motion or hard_contact, found '" + kind + "'");
   if (root["scene"]) c.scene = root["scene"].as<std::string>();
-  c.duration = Number(need(root, "duration", ""), path, "duration");
+  c.duration = Double(need(root, "duration", ""), path, "duration");
   c.start = Vector(need(root, "start", ""), path, "start", 4);
-  if (root["trials"]) c.trials = static_cast<int>(Number(root["trials"], path, "trials"));
+  if (root["trials"]) c.trials = static_cast<int>(Double(root["trials"], path, "trials"));
   if (const YAML::Node n = root["controllers"]) c.controllers = n.as<std::vector<std::string>>();
-  if (root["force_gain"]) c.force_gain = Number(root["force_gain"], path, "force_gain");
-  if (root["acceleration_scale"]) c.acceleration_scale = Number(root["acceleration_scale"], path, "acceleration_scale");
+  if (root["force_gain"]) c.force_gain = Double(root["force_gain"], path, "force_gain");
+  if (root["acceleration_scale"]) c.acceleration_scale = Double(root["acceleration_scale"], path, "acceleration_scale");
   if (const YAML::Node n = root["feedforward_at"]) {
     const std::string v = n.as<std::string>();
     if (v == "other") c.feedforward_at = FeedForwardAt::kOtherArm;
@@ -116,9 +93,9 @@ ExperimentConfig LoadExperiment(const std::string& path) {
     else if (v == "momentum_observer") c.estimator = EstimatorKind::kMomentumObserver;
     else throw ConfigError(Where(path, n, "estimator") + ": expected inverse_dynamics or momentum_observer, found '" + v + "'");
   }
-  if (root["estimate_low_pass"]) c.estimate_low_pass = Number(root["estimate_low_pass"], path, "estimate_low_pass");
-  if (root["analysis_start"]) c.analysis_start = Number(root["analysis_start"], path, "analysis_start");
-  if (root["seed"]) c.seed = static_cast<unsigned>(Number(root["seed"], path, "seed"));
+  if (root["estimate_low_pass"]) c.estimate_low_pass = Double(root["estimate_low_pass"], path, "estimate_low_pass");
+  if (root["analysis_start"]) c.analysis_start = Double(root["analysis_start"], path, "analysis_start");
+  if (root["seed"]) c.seed = static_cast<unsigned>(Double(root["seed"], path, "seed"));
   if (c.kind == ExperimentKind::kFreeMotion) {
     const YAML::Node fm = need(root, "free_motion", "");
     const YAML::Node rows = need(fm, "amplitudes", "free_motion.");
@@ -128,13 +105,13 @@ ExperimentConfig LoadExperiment(const std::string& path) {
   } else {
     const YAML::Node hc = need(root, "hard_contact", "");
     const YAML::Node w = need(hc, "weights", "hard_contact.");
-    for (size_t i = 0; i < w.size(); ++i) c.weights.push_back(Number(w[i], path, "hard_contact.weights[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < w.size(); ++i) c.weights.push_back(Double(w[i], path, "hard_contact.weights[" + std::to_string(i) + "]"));
     if (hc["weight_link"]) c.weight_link = hc["weight_link"].as<std::string>();
     if (const YAML::Node o = hc["weight_offset"]) {
       const JointVector v = Vector(o, path, "hard_contact.weight_offset", 3);
       c.weight_offset = v.head<3>();
     }
-    if (hc["steady_start"]) c.steady_start = Number(hc["steady_start"], path, "hard_contact.steady_start");
+    if (hc["steady_start"]) c.steady_start = Double(hc["steady_start"], path, "hard_contact.steady_start");
   }
   c.Validate();
   return c;

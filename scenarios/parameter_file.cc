@@ -1,5 +1,7 @@
 #include "scenarios/parameter_file.h"
 
+#include "scenarios/yaml_fields.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -90,11 +92,7 @@ ParameterFile LoadParameterFile(const std::string& path, const RobotModel& model
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
-  auto need = [&](const char* key) {
-    const YAML::Node n = root[key];
-    if (!n) throw ConfigError(path + ": " + key + ": missing");
-    return n;
-  };
+  auto need = [&](const char* key) { return yaml::Required(root, key, path); };
   ParameterFile p;
   p.path = path;
   try {

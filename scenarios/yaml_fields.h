@@ -1,0 +1,24 @@
+#pragma once
+// Readers for YAML fields that name the file, the line and the field in every error. Shared by
+// the loaders in scenarios/ (arm, plant, scene and scenario files). Configure time only.
+
+#include "controller/common.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+namespace s4c::scenarios::yaml {
+
+/// "file:line: field".
+std::string Where(const std::string& file, const YAML::Node& node, const std::string& field);
+/// map[key]; throws ConfigError "...: <context><key>: missing".
+YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& file,
+                    const std::string& context = "");
+std::string String(const YAML::Node& n, const std::string& file, const std::string& field);
+/// A finite number.
+double Double(const YAML::Node& n, const std::string& file, const std::string& field);
+/// A list of finite numbers, of `expected_size` entries unless it is negative.
+JointVector Vector(const YAML::Node& n, const std::string& file, const std::string& field, int expected_size);
+
+}  // namespace s4c::scenarios::yaml

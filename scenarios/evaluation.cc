@@ -69,6 +69,7 @@ const std::vector<Metric>& Metrics(ExperimentKind kind) {
   static const std::vector<Metric> hard_contact = {
       {"force_tracking_nrmse", "Hard-contact force tracking NRMSE(tau_e_hat, tau_h_hat)", "%", &TrialMetrics::force_tracking_nrmse, "0"},
       {"z11", "Maximum transmittable impedance Z11 = RMS(tau_h_hat) / RMSE(q_l - q_f)", "N m/rad", &TrialMetrics::z11, "infinity"},
+      {"estimation_nrmse_leader", "Leader estimation NRMSE(tau_h_hat, J^T F of the weight)", "%", &TrialMetrics::estimation_nrmse_leader, "0"},
       {"estimation_nrmse_follower", "Follower estimation NRMSE(tau_e_hat, tau_e)", "%", &TrialMetrics::estimation_nrmse_follower, "0"}};
   return kind == ExperimentKind::kFreeMotion ? free_motion : hard_contact;
 }
@@ -165,16 +166,19 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
         md << "![" << m.key << "](" << ex.name << "_" << m.key << ".png)\n\n";
     }
   }
-  // The paper's Table III and its claims, where both experiments ran.
-  const ExperimentConfig* fm = nullptr;
+  // The paper's Table III and its claims, where both experiments ran: Table III from the first
+  // free-motion file, the free-motion claims checked on every free-motion file (the paper's Cf
+  // and the sim's stable one), the hard-contact claims on the first hard-contact file.
+  std::vector<size_t> free_motion;
   const ExperimentConfig* hc = nullptr;
-  const std::vector<TrialMetrics>* fmt = nullptr;
   const std::vector<TrialMetrics>* hct = nullptr;
   for (size_t e = 0; e < r.experiments.size(); ++e) {
-    if (r.experiments[e].kind == ExperimentKind::kFreeMotion) fm = &r.experiments[e], fmt = &r.trials[e];
-    if (r.experiments[e].kind == ExperimentKind::kHardContact) hc = &r.experiments[e], hct = &r.trials[e];
+    if (r.experiments[e].kind == ExperimentKind::kFreeMotion) free_motion.push_back(e);
+    if (r.experiments[e].kind == ExperimentKind::kHardContact && !hc) hc = &r.experiments[e], hct = &r.trials[e];
   }
-  if (fm && hc) {
+  if (!free_motion.empty() && hc) {
+    const ExperimentConfig* fm = &r.experiments[free_motion[0]];
+    const std::vector<TrialMetrics>* fmt = &r.trials[free_motion[0]];
     auto mean = [](const std::vector<TrialMetrics>& t, const std::string& c, JointVector TrialMetrics::*f, int joint) {
       double m, s;
       MeanStd(Values(t, c, f, joint), &m, &s);
@@ -186,46 +190,83 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
       return F(m) + " (" + F(s) + ")";
     };
     md << "## Table III: external-torque estimation NRMSE, mean (std) %\n\n"
-       << "Leader from free motion (truth: the applied operator torque), follower from hard contact (truth: the "
-          "contact torques).\n\n| controller | leader J2 | leader J4 | follower J2 | follower J4 |\n|---|---|---|---|---|\n";
-    for (const auto& c : fm->controllers)
-      md << "| " << c << " | " << cell(*fmt, c, &TrialMetrics::estimation_nrmse_leader, 1) << " | "
-         << cell(*fmt, c, &TrialMetrics::estimation_nrmse_leader, 3) << " | "
+       << "Both arms from hard contact (`" << hc->name << "`), as the paper: the leader's truth is the weight's force "
+          "mapped by J^T, the follower's the exact contact torques.\n\n| controller | leader J2 | leader J4 | follower J2 | "
+          "follower J4 |\n|---|---|---|---|---|\n";
+    for (const auto& c : hc->controllers)
+      md << "| " << c << " | " << cell(*hct, c, &TrialMetrics::estimation_nrmse_leader, 1) << " | "
+         << cell(*hct, c, &TrialMetrics::estimation_nrmse_leader, 3) << " | "
          << cell(*hct, c, &TrialMetrics::estimation_nrmse_follower, 1) << " | "
          << cell(*hct, c, &TrialMetrics::estimation_nrmse_follower, 3) << " |\n";
-    md << "\nThe paper reports mostly 1-13 %.\n\n## The paper's findings, checked (joint 2)\n\n| finding | sim | agrees |\n|---|---|---|\n";
-    auto claim = [&](const std::string& text, bool ok, const std::string& numbers) {
-      md << "| " << text << " | " << numbers << " | " << (ok ? "yes" : "**no**") << " |\n";
+    md << "\nThe weight is hung on over " << F(hc->load_time) << " s; the leader's error is mostly the stiction that "
+          "holds part of it while the arm is still, and the follower's landing on the scale. At J1 and J3 the weight "
+          "puts almost no torque, so an error normalized by the truth's range says little there.\n"
+       << "In free motion (`" << fm->name << "`) the leader's J2 estimate of the operator's torque is off by "
+       << cell(*fmt, "2c-GC", &TrialMetrics::estimation_nrmse_leader, 1)
+       << " % under 2c-GC: it carries the (1 - alpha) M ddq that the model is not fed.\n";
+    md << "\nThe paper reports mostly 1-13 %.\n\n## The paper's findings, checked (joint 2)\n\n"
+       << "A free-motion finding is checked on each free-motion file; `p` is Welch's test of 4c-DC against "
+          "the runner-up.\n\n| finding | data | sim | agrees |\n|---|---|---|---|\n";
+    auto claim = [&](const std::string& text, const std::string& data, bool ok, const std::string& numbers) {
+      md << "| " << text << " | " << data << " | " << numbers << " | " << (ok ? "yes" : "**no**") << " |\n";
     };
     const auto track = &TrialMetrics::tracking_nrmse;
     const auto imp = &TrialMetrics::leader_impedance;
     const auto z11 = &TrialMetrics::z11;
     const auto force = &TrialMetrics::force_tracking_nrmse;
-    auto m = [&](const std::vector<TrialMetrics>& t, const char* c, JointVector TrialMetrics::*f) { return mean(t, c, f, 1); };
-    claim("2c-DC tracks better than 2c-GC in free motion", m(*fmt, "2c-DC", track) < m(*fmt, "2c-GC", track),
-          F(m(*fmt, "2c-DC", track)) + " vs " + F(m(*fmt, "2c-GC", track)) + " %");
-    claim("2c-DC has lower leader impedance than 2c-GC", m(*fmt, "2c-DC", imp) < m(*fmt, "2c-GC", imp),
-          F(m(*fmt, "2c-DC", imp)) + " vs " + F(m(*fmt, "2c-GC", imp)) + " N m/rad");
-    claim("4c-GC has a much higher Z11 than 2c-GC", m(*hct, "4c-GC", z11) > 1.5 * m(*hct, "2c-GC", z11),
-          F(m(*hct, "4c-GC", z11)) + " vs " + F(m(*hct, "2c-GC", z11)) + " N m/rad");
-    claim("force feedback roughly doubles Z11 (Cp / (1 - Cf), Cf = 0.5)",
-          std::fabs(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11) - 1.0 / (1.0 - hc->force_gain)) < 0.25,
-          "ratio " + F(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11)));
-    bool best_track = true, best_imp = true, best_z11 = true;
-    for (const auto& c : fm->controllers)
-      if (c != "4c-DC") {
-        best_track = best_track && m(*fmt, "4c-DC", track) < mean(*fmt, c, track, 1);
-        best_imp = best_imp && m(*fmt, "4c-DC", imp) < mean(*fmt, c, imp, 1);
-        best_z11 = best_z11 && m(*hct, "4c-DC", z11) >= 0.98 * mean(*hct, c, z11, 1);
+    auto m = [&](const std::vector<TrialMetrics>& t, const std::string& c, JointVector TrialMetrics::*f) { return mean(t, c, f, 1); };
+    auto faults = [](const std::vector<TrialMetrics>& t, const std::string& c) {
+      int n = 0;
+      for (const auto& x : t) n += x.controller == c && x.faults > 0;
+      return n;
+    };
+    // 4c-DC against every other controller of `t`: best (lowest, or highest with `highest`)
+    // and the p-value against the runner-up.
+    auto best = [&](const std::vector<TrialMetrics>& t, const std::vector<std::string>& controllers,
+                    JointVector TrialMetrics::*f, bool highest) {
+      const double own = m(t, "4c-DC", f);
+      bool ok = faults(t, "4c-DC") == 0;
+      std::string runner;
+      double runner_value = std::nan("");
+      for (const auto& c : controllers) {
+        if (c == "4c-DC") continue;
+        const double v = m(t, c, f);
+        if (std::isnan(runner_value) || (highest ? v > runner_value : v < runner_value)) runner = c, runner_value = v;
+        ok = ok && (highest ? own >= 0.98 * v : own < v);
       }
-    claim("4c-DC tracks best in free motion", best_track, F(m(*fmt, "4c-DC", track)) + " %");
-    claim("4c-DC has the lowest leader impedance", best_imp, F(m(*fmt, "4c-DC", imp)) + " N m/rad");
-    claim("4c-DC has the highest Z11", best_z11, F(m(*hct, "4c-DC", z11)) + " N m/rad");
-    claim("FF lowers the leader impedance", m(*fmt, "2c-GC-FF", imp) < m(*fmt, "2c-GC", imp),
-          F(m(*fmt, "2c-GC-FF", imp)) + " vs " + F(m(*fmt, "2c-GC", imp)));
-    claim("LFB lowers the leader impedance", m(*fmt, "2c-GC-LFB", imp) < m(*fmt, "2c-GC", imp),
-          F(m(*fmt, "2c-GC-LFB", imp)) + " vs " + F(m(*fmt, "2c-GC", imp)));
-    claim("FF degrades Z11 and force tracking in hard contact",
+      const double p = runner.empty() ? 1.0 : WelchP(Values(t, "4c-DC", f, 1), Values(t, runner, f, 1));
+      std::string numbers = F(own) + "; next " + runner + " " + F(runner_value) + ", p = " + F(p);
+      if (faults(t, "4c-DC") > 0) numbers += "; 4c-DC faulted in " + std::to_string(faults(t, "4c-DC")) + " trials";
+      return std::make_pair(ok, numbers);
+    };
+    for (size_t e : free_motion) {
+      const auto& t = r.trials[e];
+      const ExperimentConfig& x = r.experiments[e];
+      const std::string data = x.name + " (Cf " + F(x.force_gain) + ")";
+      claim("2c-DC tracks better than 2c-GC in free motion", data, m(t, "2c-DC", track) < m(t, "2c-GC", track),
+            F(m(t, "2c-DC", track)) + " vs " + F(m(t, "2c-GC", track)) + " %");
+      claim("2c-DC has lower leader impedance than 2c-GC", data, m(t, "2c-DC", imp) < m(t, "2c-GC", imp),
+            F(m(t, "2c-DC", imp)) + " vs " + F(m(t, "2c-GC", imp)) + " N m/rad");
+      claim("4c-GC tracks better than 2c-GC in free motion", data, m(t, "4c-GC", track) < m(t, "2c-GC", track),
+            F(m(t, "4c-GC", track)) + " vs " + F(m(t, "2c-GC", track)) + " %");
+      const auto bt = best(t, x.controllers, track, false);
+      claim("4c-DC tracks best in free motion", data, bt.first, bt.second + " (%)");
+      const auto bi = best(t, x.controllers, imp, false);
+      claim("4c-DC has the lowest leader impedance", data, bi.first, bi.second + " (N m/rad)");
+      claim("FF lowers the leader impedance", data, m(t, "2c-GC-FF", imp) < m(t, "2c-GC", imp),
+            F(m(t, "2c-GC-FF", imp)) + " vs " + F(m(t, "2c-GC", imp)));
+      claim("LFB lowers the leader impedance", data, m(t, "2c-GC-LFB", imp) < m(t, "2c-GC", imp),
+            F(m(t, "2c-GC-LFB", imp)) + " vs " + F(m(t, "2c-GC", imp)));
+    }
+    const std::string data = hc->name + " (Cf " + F(hc->force_gain) + ")";
+    claim("4c-GC has a much higher Z11 than 2c-GC", data, m(*hct, "4c-GC", z11) > 1.5 * m(*hct, "2c-GC", z11),
+          F(m(*hct, "4c-GC", z11)) + " vs " + F(m(*hct, "2c-GC", z11)) + " N m/rad");
+    claim("force feedback roughly doubles Z11 (Cp / (1 - Cf))", data,
+          std::fabs(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11) - 1.0 / (1.0 - hc->force_gain)) < 0.25,
+          "ratio " + F(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11)) + ", Cp / (1 - Cf) gives " + F(1.0 / (1.0 - hc->force_gain)));
+    const auto bz = best(*hct, hc->controllers, z11, true);
+    claim("4c-DC has the highest Z11", data, bz.first, bz.second + " (N m/rad)");
+    claim("FF degrades Z11 and force tracking in hard contact", data,
           m(*hct, "2c-GC-FF", z11) < m(*hct, "2c-GC", z11) && m(*hct, "2c-GC-FF", force) > m(*hct, "2c-GC", force),
           "Z11 " + F(m(*hct, "2c-GC-FF", z11)) + ", force " + F(m(*hct, "2c-GC-FF", force)) + " %");
     md << "\nWhere the sim differs, `docs/teleoperation.md` gives the evidence and the mechanism.\n\n";

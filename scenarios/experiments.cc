@@ -7,8 +7,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -51,18 +53,47 @@ void ExperimentConfig::Validate() const {
   if (!(acceleration_scale >= 0) || acceleration_scale > 1) throw ConfigError(f + ": acceleration_scale: expected 0..1");
   if (!(analysis_start >= 0) || analysis_start >= duration) throw ConfigError(f + ": analysis_start: expected 0 <= t < duration");
   if (!(steady_start > 0) || steady_start >= 1) throw ConfigError(f + ": steady_start: expected a fraction in (0, 1)");
+  if (kind == ExperimentKind::kHardContact && (!(load_time >= 0) || load_time >= steady_start * duration))
+    throw ConfigError(f + ": hard_contact.load_time: expected 0 <= t < steady_start x duration = " +
+                      std::to_string(steady_start * duration) + " s");
   link.Validate();
 }
 
-ExperimentConfig LoadExperiment(const std::string& path) {
-  YAML::Node root;
+namespace {
+
+YAML::Node ReadScenarioYaml(const std::string& path) {
   try {
-    root = YAML::LoadFile(path);
+    return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot read the scenario file");
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
+}
+
+}  // namespace
+
+ExperimentConfig LoadExperiment(const std::string& path) {
+  YAML::Node root = ReadScenarioYaml(path);
+  // `base: other.yaml` (relative to this file) supplies every top-level field this file does not
+  // set, so a variant states only what differs. Each field's errors name the file it came from.
+  std::map<std::string, std::string> origin;
+  if (const YAML::Node b = root["base"]) {
+    const std::string base_path = (std::filesystem::path(path).parent_path() / String(b, path, "base")).string();
+    const YAML::Node base = ReadScenarioYaml(base_path);
+    if (base["base"]) throw ConfigError(Where(base_path, base["base"], "base") + ": a base file cannot have a base itself");
+    for (const auto& kv : base) {
+      const std::string key = kv.first.as<std::string>();
+      if (!root[key]) {
+        root[key] = kv.second;
+        origin[key] = base_path;
+      }
+    }
+  }
+  auto from = [&](const char* key) -> const std::string& {
+    const auto it = origin.find(key);
+    return it == origin.end() ? path : it->second;
+  };
   auto need = [&](const YAML::Node& map, const char* key, const std::string& ctx) { return Required(map, key, path, ctx); };
   ExperimentConfig c;
   c.file = path;
@@ -73,45 +104,46 @@ ExperimentConfig LoadExperiment(const std::string& path) {
   else if (kind == "hard_contact")
     c.kind = ExperimentKind::kHardContact;
   else
-    throw ConfigError(Where(path, root["kind"], "kind") + ": expected free_motion or hard_contact, found '" + kind + "'");
+    throw ConfigError(Where(from("kind"), root["kind"], "kind") + ": expected free_motion or hard_contact, found '" + kind + "'");
   if (root["scene"]) c.scene = root["scene"].as<std::string>();
-  c.duration = Double(need(root, "duration", ""), path, "duration");
-  c.start = Vector(need(root, "start", ""), path, "start", 4);
-  if (root["trials"]) c.trials = static_cast<int>(Double(root["trials"], path, "trials"));
+  c.duration = Double(need(root, "duration", ""), from("duration"), "duration");
+  c.start = Vector(need(root, "start", ""), from("start"), "start", 4);
+  if (root["trials"]) c.trials = static_cast<int>(Double(root["trials"], from("trials"), "trials"));
   if (const YAML::Node n = root["controllers"]) c.controllers = n.as<std::vector<std::string>>();
-  if (root["force_gain"]) c.force_gain = Double(root["force_gain"], path, "force_gain");
-  if (root["acceleration_scale"]) c.acceleration_scale = Double(root["acceleration_scale"], path, "acceleration_scale");
+  if (root["force_gain"]) c.force_gain = Double(root["force_gain"], from("force_gain"), "force_gain");
+  if (root["acceleration_scale"]) c.acceleration_scale = Double(root["acceleration_scale"], from("acceleration_scale"), "acceleration_scale");
   if (const YAML::Node n = root["feedforward_at"]) {
     const std::string v = n.as<std::string>();
     if (v == "other") c.feedforward_at = FeedForwardAt::kOtherArm;
     else if (v == "own") c.feedforward_at = FeedForwardAt::kOwnArm;
-    else throw ConfigError(Where(path, n, "feedforward_at") + ": expected other or own, found '" + v + "'");
+    else throw ConfigError(Where(from("feedforward_at"), n, "feedforward_at") + ": expected other or own, found '" + v + "'");
   }
   if (const YAML::Node n = root["estimator"]) {
     const std::string v = n.as<std::string>();
     if (v == "inverse_dynamics") c.estimator = EstimatorKind::kInverseDynamics;
     else if (v == "momentum_observer") c.estimator = EstimatorKind::kMomentumObserver;
-    else throw ConfigError(Where(path, n, "estimator") + ": expected inverse_dynamics or momentum_observer, found '" + v + "'");
+    else throw ConfigError(Where(from("estimator"), n, "estimator") + ": expected inverse_dynamics or momentum_observer, found '" + v + "'");
   }
-  if (root["estimate_low_pass"]) c.estimate_low_pass = Double(root["estimate_low_pass"], path, "estimate_low_pass");
-  if (root["analysis_start"]) c.analysis_start = Double(root["analysis_start"], path, "analysis_start");
-  if (root["seed"]) c.seed = static_cast<unsigned>(Double(root["seed"], path, "seed"));
+  if (root["estimate_low_pass"]) c.estimate_low_pass = Double(root["estimate_low_pass"], from("estimate_low_pass"), "estimate_low_pass");
+  if (root["analysis_start"]) c.analysis_start = Double(root["analysis_start"], from("analysis_start"), "analysis_start");
+  if (root["seed"]) c.seed = static_cast<unsigned>(Double(root["seed"], from("seed"), "seed"));
   if (c.kind == ExperimentKind::kFreeMotion) {
     const YAML::Node fm = need(root, "free_motion", "");
     const YAML::Node rows = need(fm, "amplitudes", "free_motion.");
     for (size_t i = 0; i < rows.size(); ++i)
-      c.amplitudes.push_back(Vector(rows[i], path, "free_motion.amplitudes[" + std::to_string(i) + "]", 4));
-    c.frequencies = Vector(need(fm, "frequencies", "free_motion."), path, "free_motion.frequencies", 4);
+      c.amplitudes.push_back(Vector(rows[i], from("free_motion"), "free_motion.amplitudes[" + std::to_string(i) + "]", 4));
+    c.frequencies = Vector(need(fm, "frequencies", "free_motion."), from("free_motion"), "free_motion.frequencies", 4);
   } else {
     const YAML::Node hc = need(root, "hard_contact", "");
     const YAML::Node w = need(hc, "weights", "hard_contact.");
-    for (size_t i = 0; i < w.size(); ++i) c.weights.push_back(Double(w[i], path, "hard_contact.weights[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < w.size(); ++i) c.weights.push_back(Double(w[i], from("hard_contact"), "hard_contact.weights[" + std::to_string(i) + "]"));
     if (hc["weight_link"]) c.weight_link = hc["weight_link"].as<std::string>();
     if (const YAML::Node o = hc["weight_offset"]) {
-      const JointVector v = Vector(o, path, "hard_contact.weight_offset", 3);
+      const JointVector v = Vector(o, from("hard_contact"), "hard_contact.weight_offset", 3);
       c.weight_offset = v.head<3>();
     }
-    if (hc["steady_start"]) c.steady_start = Double(hc["steady_start"], path, "hard_contact.steady_start");
+    if (hc["steady_start"]) c.steady_start = Double(hc["steady_start"], from("hard_contact"), "hard_contact.steady_start");
+    if (hc["load_time"]) c.load_time = Double(hc["load_time"], from("hard_contact"), "hard_contact.load_time");
   }
   c.Validate();
   return c;
@@ -150,6 +182,7 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
   DynamicsWorkspace ws(lm);
   const int weight_link = contact ? lm.LinkIndex(config.weight_link) : -1;
   const int scale = contact ? world.SensorAddress("kitchen_scale") : -1;
+  const int weight_body = contact ? world.PayloadId("leader", "weight") : -1;
 
   const size_t cycles = static_cast<size_t>(std::lround(config.duration / world.control_period()));
   TrialLog log;
@@ -163,6 +196,9 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
   Jacobian J;
   for (size_t c = 0; c < cycles; ++c) {
     const double t = world.time();
+    // The weight is hung on the tool over load_time, so the leader's truth has a range.
+    const double loaded = config.load_time > 0 ? std::min(1.0, t / config.load_time) : 1.0;
+    if (contact) world.SetPayloadFraction(weight_body, loaded);
     if (!contact) {
       for (int j = 0; j < 4; ++j)
         human(j) = config.amplitudes[magnitude](j) * std::sin(2 * M_PI * config.frequencies(j) * t + phase(j));
@@ -189,7 +225,7 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
       // The weights' gravity through the leader's Jacobian is the operator's torque.
       ForwardKinematics(lm, ws, leader.TrueQ());
       PointJacobian(lm, ws, weight_link, config.weight_offset, &J);
-      log.tau_h_true.push_back(J.topRows<3>().transpose() * Eigen::Vector3d(0, 0, -weight * kGravity));
+      log.tau_h_true.push_back(J.topRows<3>().transpose() * Eigen::Vector3d(0, 0, -loaded * weight * kGravity));
       log.scale_newton.push_back(kScaleResolution * std::nearbyint(world.data()->sensordata[scale] / kScaleResolution));
     } else {
       log.tau_h_true.push_back(human);

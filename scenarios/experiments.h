@@ -38,6 +38,7 @@ struct ExperimentConfig {
   Eigen::Vector3d weight_offset{0, 0, 0.04};  ///< weight centre in the link frame [m]
   double analysis_start = 0.5;          ///< metrics from this time on [s]
   double steady_start = 0.6;            ///< hard contact: Z11 over t >= steady_start * duration
+  double load_time = 2.0;               ///< hard contact: the weight is hung on over this time [s]
   // Controller settings shared by all controllers of the experiment.
   double force_gain = 0.5;
   double acceleration_scale = 0.25;

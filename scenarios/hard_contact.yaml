@@ -18,3 +18,4 @@ hard_contact:
   weight_link: wam_tool
   weight_offset: [0.0, 0.0, 0.04]  # m, below the tool plate
   steady_start: 0.6              # Z11 over the last 40 % of the trial
+  load_time: 2.0                 # s: the weight is hung on over this time (so the leader's truth has a range)

@@ -86,6 +86,8 @@ World::World(const SceneConfig& config) : config_(config) {
   }
   model_->opt.timestep = config_.timestep;
   data_ = mj_makeData(model_);
+  built_body_mass_.assign(model_->body_mass, model_->body_mass + model_->nbody);
+  built_body_inertia_.assign(model_->body_inertia, model_->body_inertia + 3 * model_->nbody);
 
   for (size_t i = 0; i < arms_.size(); ++i) {
     SimArm& arm = *arms_[i];
@@ -178,6 +180,26 @@ int World::SensorAddress(const std::string& name) const {
   std::string names;
   for (int i = 0; i < model_->nsensor; ++i) names += (names.empty() ? "" : ", ") + std::string(mj_id2name(model_, mjOBJ_SENSOR, i));
   throw ConfigError(config_.mjcf_path + ": no sensor '" + name + "' (sensors: " + (names.empty() ? "none" : names) + ")");
+}
+
+int World::PayloadId(const std::string& arm, const std::string& payload) const {
+  for (const ArmSetup& setup : config_.arms) {
+    if (setup.name != arm) continue;
+    std::string names;
+    for (const auto& p : setup.payloads) {
+      if (p.name == payload) return mj_name2id(model_, mjOBJ_BODY, (arm + "/" + payload).c_str());
+      names += (names.empty() ? "" : ", ") + p.name;
+    }
+    throw ConfigError("arm '" + arm + "': no payload '" + payload + "' (payloads: " + (names.empty() ? "none" : names) + ")");
+  }
+  throw ConfigError("no arm '" + arm + "' in the scene");
+}
+
+void World::SetPayloadFraction(int payload_id, double fraction) noexcept {
+  if (payload_id <= 0 || payload_id >= model_->nbody) return;
+  fraction = std::clamp(fraction, 0.0, 1.0);
+  model_->body_mass[payload_id] = fraction * built_body_mass_[payload_id];
+  for (int k = 0; k < 3; ++k) model_->body_inertia[3 * payload_id + k] = fraction * built_body_inertia_[3 * payload_id + k];
 }
 
 void World::ClearPointForces() noexcept {

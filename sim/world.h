@@ -142,6 +142,12 @@ class World {
   void SetPointForce(int slot, const std::string& arm, const std::string& link, const Eigen::Vector3d& p_L,
                      const Eigen::Vector3d& F_W);
   void ClearPointForces() noexcept;
+  /// Id of payload `payload` of arm `arm` (a body of the scene); throws ConfigError listing the
+  /// arm's payloads if there is none.
+  int PayloadId(const std::string& arm, const std::string& payload) const;
+  /// Sets the payload's mass to `fraction` (0..1) of the mass it was built with, inertia
+  /// scaled alike: a weight being hung on the tool. Real-time safe.
+  void SetPayloadFraction(int payload_id, double fraction) noexcept;
   /// Index of the scene's sensor `name` into mjData::sensordata; throws ConfigError listing
   /// the sensors if there is none.
   int SensorAddress(const std::string& name) const;
@@ -163,6 +169,7 @@ class World {
     Eigen::Vector3d p_B = Eigen::Vector3d::Zero(), F_W = Eigen::Vector3d::Zero();
   };
   std::array<PointForce, 8> point_forces_;
+  std::vector<double> built_body_mass_, built_body_inertia_;  // as compiled, for SetPayloadFraction
 
   SceneConfig config_;
   mjModel* model_ = nullptr;

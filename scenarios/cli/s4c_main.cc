@@ -517,11 +517,12 @@ int main(int argc, char** argv) {
   identify->add_option("--params-dir", ia.params_dir, "where to write <arm>.yaml (default: models/ident)");
 
   CLI::App* evaluate = app.add_subcommand("evaluate", "every controller on every trial of the scenario files: metrics, report, bar charts");
-  std::vector<std::string> eval_files{"scenarios/free_motion.yaml", "scenarios/hard_contact.yaml"};
+  std::vector<std::string> eval_files{"scenarios/free_motion.yaml", "scenarios/free_motion_cf0.3.yaml",
+                                      "scenarios/hard_contact.yaml"};
   std::string eval_out = "results/evaluate", eval_controllers;
   int eval_trials = 0;
   double eval_duration = 0;
-  evaluate->add_option("scenarios", eval_files, "scenario files (default: free motion and hard contact)");
+  evaluate->add_option("scenarios", eval_files, "scenario files (default: free motion at the paper's Cf = 0.5 and at the sim's stable 0.3, hard contact)");
   evaluate->add_option("--out", eval_out, "results folder")->capture_default_str();
   evaluate->add_option("--trials", eval_trials, "override the trials per magnitude");
   evaluate->add_option("--duration", eval_duration, "override the trial length [s]");

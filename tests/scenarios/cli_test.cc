@@ -134,7 +134,7 @@ namespace {
 
 TEST(Cli, EvaluateWritesMetricsReportAndTrialLogs) {
   const fs::path dir = TempDir("evaluate");
-  const Result r = S4c("evaluate --trials 1 --duration 1 --controllers 2c-GC,4c-DC --out " + dir.string());
+  const Result r = S4c("evaluate --trials 1 --duration 3.5 --controllers 2c-GC,4c-DC --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto metrics = nlohmann::json::parse(std::ifstream(dir / "metrics.json"));
   EXPECT_EQ(metrics["experiments"]["free_motion"]["trials"].size(), 4u);  // 2 controllers x 2 magnitudes

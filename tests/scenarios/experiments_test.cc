@@ -53,6 +53,25 @@ TEST(ScenarioFiles, ShippedFilesLoad) {
   const ExperimentConfig hc = LoadExperiment(ScenarioFile("hard_contact.yaml"));
   EXPECT_EQ(hc.kind, ExperimentKind::kHardContact);
   EXPECT_EQ(hc.weights.size(), 2u);
+  // A variant takes what it does not set from its base.
+  const ExperimentConfig cf = LoadExperiment(ScenarioFile("free_motion_cf0.3.yaml"));
+  EXPECT_EQ(cf.force_gain, 0.3);
+  EXPECT_EQ(cf.amplitudes.size(), fm.amplitudes.size());
+  EXPECT_EQ(cf.duration, fm.duration);
+}
+
+TEST(ScenarioFiles, BaseFileErrorsNameTheirFile) {
+  const fs::path dir = fs::temp_directory_path() / ("s4c_base_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "variant.yaml") << "base: missing.yaml\nforce_gain: 0.2\n";
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment((dir / "variant.yaml").string()); }),
+              HasSubstr("missing.yaml: cannot read"));
+  std::ofstream(dir / "base.yaml") << "name: b\nkind: free_motion\nduration: -1\nstart: [0, 0, 0, 0]\n"
+                                      "free_motion: {amplitudes: [[1, 1, 1, 1]], frequencies: [1, 1, 1, 1]}\n";
+  std::ofstream(dir / "variant.yaml") << "base: base.yaml\nduration: x\n";
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment((dir / "variant.yaml").string()); }),
+              ::testing::AllOf(HasSubstr("variant.yaml"), HasSubstr("duration")));
+  fs::remove_all(dir);
 }
 
 std::string Mutated(const std::string& from, const std::string& to) {

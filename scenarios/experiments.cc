@@ -50,6 +50,11 @@ void ExperimentConfig::Validate() const {
                           std::to_string(kPayloadLimit) + "] kg, the 4-DOF WAM's payload");
   }
   if (!(force_gain >= 0) || force_gain > 1) throw ConfigError(f + ": force_gain: expected 0..1");
+  try {
+    gains.Validate(4);
+  } catch (const ConfigError& e) {
+    throw ConfigError(f + ": gains: " + e.what());
+  }
   if (!(acceleration_scale >= 0) || acceleration_scale > 1) throw ConfigError(f + ": acceleration_scale: expected 0..1");
   if (!(analysis_start >= 0) || analysis_start >= duration) throw ConfigError(f + ": analysis_start: expected 0 <= t < duration");
   if (!(steady_start > 0) || steady_start >= 1) throw ConfigError(f + ": steady_start: expected a fraction in (0, 1)");
@@ -111,6 +116,30 @@ ExperimentConfig LoadExperiment(const std::string& path) {
   if (root["trials"]) c.trials = static_cast<int>(Double(root["trials"], from("trials"), "trials"));
   if (const YAML::Node n = root["controllers"]) c.controllers = n.as<std::vector<std::string>>();
   if (root["force_gain"]) c.force_gain = Double(root["force_gain"], from("force_gain"), "force_gain");
+  if (const YAML::Node g = root["gains"]) {
+    // Any of kp, ki, kd, integrator_limit, output_limit; 4 values each, J1-J4, >= 0.
+    const std::string& file = from("gains");
+    const std::pair<const char*, JointVector PidGains::*> fields[] = {
+        {"kp", &PidGains::kp}, {"ki", &PidGains::ki}, {"kd", &PidGains::kd},
+        {"integrator_limit", &PidGains::integrator_limit}, {"output_limit", &PidGains::output_limit}};
+    for (const auto& kv : g) {
+      const std::string key = kv.first.as<std::string>();
+      bool known = false;
+      for (const auto& [name, field] : fields) {
+        if (key != name) continue;
+        known = true;
+        const JointVector v = Vector(kv.second, file, "gains." + key, 4);
+        for (int j = 0; j < 4; ++j)
+          if (v(j) < 0)
+            throw ConfigError(Where(file, kv.second, "gains." + key) + ": J" + std::to_string(j + 1) +
+                              ": expected >= 0, found " + std::to_string(v(j)));
+        c.gains.*field = v;
+      }
+      if (!known)
+        throw ConfigError(Where(file, kv.first, "gains." + key) +
+                          ": unknown gain; expected kp, ki, kd, integrator_limit or output_limit");
+    }
+  }
   if (root["acceleration_scale"]) c.acceleration_scale = Double(root["acceleration_scale"], from("acceleration_scale"), "acceleration_scale");
   if (const YAML::Node n = root["feedforward_at"]) {
     const std::string v = n.as<std::string>();
@@ -169,6 +198,7 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
   bc.architecture = ParseArchitecture(controller);
   for (ArmSideConfig* s : {&bc.leader, &bc.follower}) {
     s->force_gain = config.force_gain;
+    s->gains = config.gains;
     s->feedforward_at = config.feedforward_at;
     s->estimator.kind = config.estimator;
     s->estimator.acceleration_scale = config.acceleration_scale;

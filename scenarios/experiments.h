@@ -41,6 +41,7 @@ struct ExperimentConfig {
   double load_time = 2.0;               ///< hard contact: the weight is hung on over this time [s]
   // Controller settings shared by all controllers of the experiment.
   double force_gain = 0.5;
+  PidGains gains = PidGains::PaperTableII();  ///< position loop of both arms (Table II by default)
   double acceleration_scale = 0.25;
   FeedForwardAt feedforward_at = FeedForwardAt::kOtherArm;
   EstimatorKind estimator = EstimatorKind::kInverseDynamics;

@@ -8,6 +8,7 @@ start: [0.0, 0.8, 0.0, 1.6]
 trials: 3
 controllers: [2c-GC, 2c-DC, 4c-GC, 4c-DC, 2c-GC-FF, 2c-GC-LFB]
 force_gain: 0.5          # Cf (Table II)
+# gains: {kp: [750, 1000, 400, 200], ki: [2.5, 1, 2.5, 0.5], kd: [8.3, 8, 3.3, 0.8]}  # default: Table II
 acceleration_scale: 0.25 # alpha
 feedforward_at: other    # eq. 26; "own" = the paper's group's code
 estimator: inverse_dynamics  # or momentum_observer

@@ -98,6 +98,16 @@ TEST(ScenarioFiles, BadValuesAreRefusedWithFileAndField) {
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(missing); }), HasSubstr("duration: missing"));
   const std::string cf = Mutated("force_gain: 0.5", "force_gain: 1.5");
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(cf); }), HasSubstr("force_gain"));
+  const std::string short_gain = Mutated("force_gain: 0.5", "force_gain: 0.5\ngains: {kp: [750, 1000, 400]}");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(short_gain); }),
+              ::testing::AllOf(HasSubstr(short_gain), HasSubstr("gains.kp"), HasSubstr("expected 4 values, found 3")));
+  const std::string negative_gain = Mutated("force_gain: 0.5", "force_gain: 0.5\ngains: {kd: [8.3, 8, -3.3, 0.8]}");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(negative_gain); }),
+              ::testing::AllOf(HasSubstr("gains.kd"), HasSubstr("J3"), HasSubstr(">= 0")));
+  const std::string typo = Mutated("force_gain: 0.5", "force_gain: 0.5\ngains: {kpp: [1, 1, 1, 1]}");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(typo); }), HasSubstr("unknown gain"));
+  const std::string stiff = Mutated("force_gain: 0.5", "force_gain: 0.5\ngains: {kp: [750, 2000, 400, 200]}");
+  EXPECT_EQ(LoadExperiment(stiff).gains.kp(1), 2000.0);
   fs::remove(unknown);
 }
 

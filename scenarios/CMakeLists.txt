@@ -10,6 +10,8 @@ add_library(s4c_scenarios
   bilateral.cc
   experiments.cc
   evaluation.cc
+  door_study.cc
+  door_report.cc
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios

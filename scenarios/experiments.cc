@@ -1,6 +1,7 @@
 #include "scenarios/experiments.h"
 
 #include "scenarios/config.h"
+#include "scenarios/scenario_fields.h"
 #include "scenarios/yaml_fields.h"
 
 #include <yaml-cpp/yaml.h>
@@ -31,14 +32,7 @@ void ExperimentConfig::Validate() const {
   if (!(duration > 0)) throw ConfigError(f + ": duration: expected > 0 s");
   if (trials < 1) throw ConfigError(f + ": trials: expected >= 1");
   if (start.size() != 4) throw ConfigError(f + ": start: expected 4 joint positions");
-  if (controllers.empty()) throw ConfigError(f + ": controllers: expected at least one");
-  for (const auto& c : controllers) {
-    try {
-      ParseArchitecture(c);
-    } catch (const ConfigError& e) {
-      throw ConfigError(f + ": controllers: " + e.what());
-    }
-  }
+  ValidateControllerSettings(f);
   if (kind == ExperimentKind::kFreeMotion) {
     if (amplitudes.empty()) throw ConfigError(f + ": free_motion.amplitudes: expected at least one row");
     if (frequencies.size() != 4) throw ConfigError(f + ": free_motion.frequencies: expected 4 values");
@@ -49,6 +43,22 @@ void ExperimentConfig::Validate() const {
         throw ConfigError(f + ": hard_contact.weights: " + std::to_string(w) + " kg is outside (0, " +
                           std::to_string(kPayloadLimit) + "] kg, the 4-DOF WAM's payload");
   }
+  if (!(analysis_start >= 0) || analysis_start >= duration) throw ConfigError(f + ": analysis_start: expected 0 <= t < duration");
+  if (!(steady_start > 0) || steady_start >= 1) throw ConfigError(f + ": steady_start: expected a fraction in (0, 1)");
+  if (kind == ExperimentKind::kHardContact && (!(load_time >= 0) || load_time >= steady_start * duration))
+    throw ConfigError(f + ": hard_contact.load_time: expected 0 <= t < steady_start x duration = " +
+                      std::to_string(steady_start * duration) + " s");
+}
+
+void ExperimentConfig::ValidateControllerSettings(const std::string& f) const {
+  if (controllers.empty()) throw ConfigError(f + ": controllers: expected at least one");
+  for (const auto& c : controllers) {
+    try {
+      ParseArchitecture(c);
+    } catch (const ConfigError& e) {
+      throw ConfigError(f + ": controllers: " + e.what());
+    }
+  }
   if (!(force_gain >= 0) || force_gain > 1) throw ConfigError(f + ": force_gain: expected 0..1");
   try {
     gains.Validate(4);
@@ -56,11 +66,7 @@ void ExperimentConfig::Validate() const {
     throw ConfigError(f + ": gains: " + e.what());
   }
   if (!(acceleration_scale >= 0) || acceleration_scale > 1) throw ConfigError(f + ": acceleration_scale: expected 0..1");
-  if (!(analysis_start >= 0) || analysis_start >= duration) throw ConfigError(f + ": analysis_start: expected 0 <= t < duration");
-  if (!(steady_start > 0) || steady_start >= 1) throw ConfigError(f + ": steady_start: expected a fraction in (0, 1)");
-  if (kind == ExperimentKind::kHardContact && (!(load_time >= 0) || load_time >= steady_start * duration))
-    throw ConfigError(f + ": hard_contact.load_time: expected 0 <= t < steady_start x duration = " +
-                      std::to_string(steady_start * duration) + " s");
+  if (!(estimate_low_pass > 0)) throw ConfigError(f + ": estimate_low_pass: expected > 0 rad/s");
   link.Validate();
 }
 
@@ -78,42 +84,9 @@ YAML::Node ReadScenarioYaml(const std::string& path) {
 
 }  // namespace
 
-ExperimentConfig LoadExperiment(const std::string& path) {
-  YAML::Node root = ReadScenarioYaml(path);
-  // `base: other.yaml` (relative to this file) supplies every top-level field this file does not
-  // set, so a variant states only what differs. Each field's errors name the file it came from.
-  std::map<std::string, std::string> origin;
-  if (const YAML::Node b = root["base"]) {
-    const std::string base_path = (std::filesystem::path(path).parent_path() / String(b, path, "base")).string();
-    const YAML::Node base = ReadScenarioYaml(base_path);
-    if (base["base"]) throw ConfigError(Where(base_path, base["base"], "base") + ": a base file cannot have a base itself");
-    for (const auto& kv : base) {
-      const std::string key = kv.first.as<std::string>();
-      if (!root[key]) {
-        root[key] = kv.second;
-        origin[key] = base_path;
-      }
-    }
-  }
-  auto from = [&](const char* key) -> const std::string& {
-    const auto it = origin.find(key);
-    return it == origin.end() ? path : it->second;
-  };
-  auto need = [&](const YAML::Node& map, const char* key, const std::string& ctx) { return Required(map, key, path, ctx); };
-  ExperimentConfig c;
-  c.file = path;
-  c.name = need(root, "name", "").as<std::string>();
-  const std::string kind = need(root, "kind", "").as<std::string>();
-  if (kind == "free_motion")
-    c.kind = ExperimentKind::kFreeMotion;
-  else if (kind == "hard_contact")
-    c.kind = ExperimentKind::kHardContact;
-  else
-    throw ConfigError(Where(from("kind"), root["kind"], "kind") + ": expected free_motion or hard_contact, found '" + kind + "'");
-  if (root["scene"]) c.scene = root["scene"].as<std::string>();
-  c.duration = Double(need(root, "duration", ""), from("duration"), "duration");
-  c.start = Vector(need(root, "start", ""), from("start"), "start", 4);
-  if (root["trials"]) c.trials = static_cast<int>(Double(root["trials"], from("trials"), "trials"));
+void ReadControllerFields(const YAML::Node& root, const std::function<const std::string&(const char*)>& from,
+                          ExperimentConfig* out) {
+  ExperimentConfig& c = *out;
   if (const YAML::Node n = root["controllers"]) c.controllers = n.as<std::vector<std::string>>();
   if (root["force_gain"]) c.force_gain = Double(root["force_gain"], from("force_gain"), "force_gain");
   if (const YAML::Node g = root["gains"]) {
@@ -154,8 +127,62 @@ ExperimentConfig LoadExperiment(const std::string& path) {
     else throw ConfigError(Where(from("estimator"), n, "estimator") + ": expected inverse_dynamics or momentum_observer, found '" + v + "'");
   }
   if (root["estimate_low_pass"]) c.estimate_low_pass = Double(root["estimate_low_pass"], from("estimate_low_pass"), "estimate_low_pass");
-  if (root["analysis_start"]) c.analysis_start = Double(root["analysis_start"], from("analysis_start"), "analysis_start");
   if (root["seed"]) c.seed = static_cast<unsigned>(Double(root["seed"], from("seed"), "seed"));
+}
+
+BilateralConfig MakeBilateralConfig(const ExperimentConfig& config, const std::string& controller) {
+  BilateralConfig bc;
+  bc.architecture = ParseArchitecture(controller);
+  for (ArmSideConfig* s : {&bc.leader, &bc.follower}) {
+    s->force_gain = config.force_gain;
+    s->gains = config.gains;
+    s->feedforward_at = config.feedforward_at;
+    s->estimator.kind = config.estimator;
+    s->estimator.acceleration_scale = config.acceleration_scale;
+    s->estimator.output_low_pass = config.estimate_low_pass;
+  }
+  bc.link = config.link;
+  return bc;
+}
+
+ExperimentConfig LoadExperiment(const std::string& path) {
+  YAML::Node root = ReadScenarioYaml(path);
+  // `base: other.yaml` (relative to this file) supplies every top-level field this file does not
+  // set, so a variant states only what differs. Each field's errors name the file it came from.
+  std::map<std::string, std::string> origin;
+  if (const YAML::Node b = root["base"]) {
+    const std::string base_path = (std::filesystem::path(path).parent_path() / String(b, path, "base")).string();
+    const YAML::Node base = ReadScenarioYaml(base_path);
+    if (base["base"]) throw ConfigError(Where(base_path, base["base"], "base") + ": a base file cannot have a base itself");
+    for (const auto& kv : base) {
+      const std::string key = kv.first.as<std::string>();
+      if (!root[key]) {
+        root[key] = kv.second;
+        origin[key] = base_path;
+      }
+    }
+  }
+  auto from = [&](const char* key) -> const std::string& {
+    const auto it = origin.find(key);
+    return it == origin.end() ? path : it->second;
+  };
+  auto need = [&](const YAML::Node& map, const char* key, const std::string& ctx) { return Required(map, key, path, ctx); };
+  ExperimentConfig c;
+  c.file = path;
+  c.name = need(root, "name", "").as<std::string>();
+  const std::string kind = need(root, "kind", "").as<std::string>();
+  if (kind == "free_motion")
+    c.kind = ExperimentKind::kFreeMotion;
+  else if (kind == "hard_contact")
+    c.kind = ExperimentKind::kHardContact;
+  else
+    throw ConfigError(Where(from("kind"), root["kind"], "kind") + ": expected free_motion or hard_contact, found '" + kind + "'");
+  if (root["scene"]) c.scene = root["scene"].as<std::string>();
+  c.duration = Double(need(root, "duration", ""), from("duration"), "duration");
+  c.start = Vector(need(root, "start", ""), from("start"), "start", 4);
+  if (root["trials"]) c.trials = static_cast<int>(Double(root["trials"], from("trials"), "trials"));
+  ReadControllerFields(root, from, &c);
+  if (root["analysis_start"]) c.analysis_start = Double(root["analysis_start"], from("analysis_start"), "analysis_start");
   if (c.kind == ExperimentKind::kFreeMotion) {
     const YAML::Node fm = need(root, "free_motion", "");
     const YAML::Node rows = need(fm, "amplitudes", "free_motion.");
@@ -194,18 +221,7 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
     scene.arms[0].payloads.push_back(p);
   }
   sim::World world(scene);
-  BilateralConfig bc;
-  bc.architecture = ParseArchitecture(controller);
-  for (ArmSideConfig* s : {&bc.leader, &bc.follower}) {
-    s->force_gain = config.force_gain;
-    s->gains = config.gains;
-    s->feedforward_at = config.feedforward_at;
-    s->estimator.kind = config.estimator;
-    s->estimator.acceleration_scale = config.acceleration_scale;
-    s->estimator.output_low_pass = config.estimate_low_pass;
-  }
-  bc.link = config.link;
-  Bilateral system(world, bc);
+  Bilateral system(world, MakeBilateralConfig(config, controller));
   sim::SimArm& leader = world.arm("leader");
   sim::SimArm& follower = world.arm("follower");
   const RobotModel& lm = leader.model();

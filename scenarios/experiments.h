@@ -52,6 +52,8 @@ struct ExperimentConfig {
   int magnitudes() const { return kind == ExperimentKind::kFreeMotion ? static_cast<int>(amplitudes.size()) : static_cast<int>(weights.size()); }
   /// Throws ConfigError naming the file and the field.
   void Validate() const;
+  /// The controller settings only (controllers, gains, Cf, alpha, low-pass, link), naming `file`.
+  void ValidateControllerSettings(const std::string& file) const;
 };
 
 /// Reads a scenario file. Throws ConfigError naming the file, line and field.

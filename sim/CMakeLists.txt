@@ -2,6 +2,8 @@ add_library(s4c_sim
   plant.cc
   mjcf_from_urdf.cc
   world.cc
+  door.cc
+  video_writer.cc
   recorder.cc
   offscreen_renderer.cc
 )

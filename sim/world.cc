@@ -86,6 +86,19 @@ World::World(const SceneConfig& config) : config_(config) {
   }
   model_->opt.timestep = config_.timestep;
   data_ = mj_makeData(model_);
+  body_owner_.assign(model_->nbody, {-1, -1});
+  for (int b = 0; b < model_->nbody; ++b) {
+    const char* name = mj_id2name(model_, mjOBJ_BODY, b);
+    if (!name) continue;
+    const std::string n(name);
+    for (size_t a = 0; a < arms_.size(); ++a) {
+      const std::string prefix = arms_[a]->name_ + "/";
+      if (n.compare(0, prefix.size(), prefix) != 0) continue;
+      body_owner_[b] = {static_cast<int>(a), static_cast<int>(arms_[a]->body_names_.size())};
+      arms_[a]->body_names_.push_back(n.substr(prefix.size()));
+    }
+  }
+  for (auto& arm : arms_) arm->body_contact_.assign(arm->body_names_.size(), 0.0);
   built_body_mass_.assign(model_->body_mass, model_->body_mass + model_->nbody);
   built_body_inertia_.assign(model_->body_inertia, model_->body_inertia + 3 * model_->nbody);
 
@@ -182,6 +195,14 @@ int World::SensorAddress(const std::string& name) const {
   throw ConfigError(config_.mjcf_path + ": no sensor '" + name + "' (sensors: " + (names.empty() ? "none" : names) + ")");
 }
 
+int SimArm::BodyIndex(const std::string& link) const {
+  for (size_t i = 0; i < body_names_.size(); ++i)
+    if (body_names_[i] == link) return static_cast<int>(i);
+  std::string names;
+  for (const auto& n : body_names_) names += (names.empty() ? "" : ", ") + n;
+  throw ConfigError("arm '" + name_ + "': no body '" + link + "' (bodies: " + names + ")");
+}
+
 int World::PayloadId(const std::string& arm, const std::string& payload) const {
   for (const ArmSetup& setup : config_.arms) {
     if (setup.name != arm) continue;
@@ -243,6 +264,16 @@ void World::AccumulateContacts(double weight) noexcept {
     any = any || contact;
   }
   if (!any) return;
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& c = data_->contact[i];
+    if (c.efc_address < 0) continue;
+    mjtNum f[6];
+    mj_contactForce(model_, data_, i, f);
+    for (const int g : {c.geom1, c.geom2}) {
+      const auto [a, k] = body_owner_[model_->geom_bodyid[g]];
+      if (a >= 0) arms_[a]->body_contact_[k] += weight * f[0];
+    }
+  }
   mj_mulJacTVec(model_, data_, qfrc_contact_.data(), efc_contact_.data());
   for (auto& arm : arms_)
     for (int k = 0; k < arm->dof_; ++k) arm->tau_contact_(k) += weight * qfrc_contact_[arm->dof_adr_[k]];
@@ -251,6 +282,7 @@ void World::AccumulateContacts(double weight) noexcept {
 Status World::Step() noexcept {
   for (auto& arm : arms_) {
     arm->tau_contact_.setZero();
+    std::fill(arm->body_contact_.begin(), arm->body_contact_.end(), 0.0);
     for (int k = 0; k < arm->dof_; ++k)
       arm->tau_noise_now_(k) = arm->plant_.torque_noise(k) > 0 ? arm->plant_.torque_noise(k) * arm->normal_(arm->rng_) : 0.0;
   }

@@ -86,6 +86,13 @@ class SimArm final : public ArmBackend {
   const JointVector& AppliedTorque() const noexcept { return tau_applied_; }
   /// Joint torques of all contact forces on this arm, averaged over the last period [N m].
   const JointVector& TrueContactTorque() const noexcept { return tau_contact_; }
+  /// The arm's MuJoCo bodies, by URDF link name (without the "<arm>/" prefix).
+  const std::vector<std::string>& body_names() const noexcept { return body_names_; }
+  /// Index into body_names(); throws ConfigError listing them if there is no such body.
+  int BodyIndex(const std::string& link) const;
+  /// Normal force of all contacts on each body, averaged over the last period [N]: which
+  /// link touches the environment, and how hard.
+  const std::vector<double>& BodyContactForce() const noexcept { return body_contact_; }
   /// MuJoCo joint ids of the controlled joints, in model order.
   const std::vector<int>& joint_ids() const noexcept { return joint_ids_; }
 
@@ -105,6 +112,8 @@ class SimArm final : public ArmBackend {
   JointVector q_meas_, ddq_true_, tau_external_, tau_cmd_, tau_applied_, tau_limit_, tau_noise_now_, tau_contact_;
   BackwardDifferenceVelocity velocity_;
   JointVector dq_meas_;
+  std::vector<std::string> body_names_;
+  std::vector<double> body_contact_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   bool holding_ = false;
@@ -134,6 +143,8 @@ class World {
   /// The arm called `name`; throws ConfigError listing the arms if there is none.
   SimArm& arm(const std::string& name);
   const mjModel* model() const noexcept { return model_; }
+  /// The model, for scene mechanisms that change it between steps (the door latch, a payload).
+  mjModel* mutable_model() noexcept { return model_; }
   mjData* data() noexcept { return data_; }
   const mjData* data() const noexcept { return data_; }
   /// Applies force `F_W` [N, world frame] at point `p_L` [m] of link `link` of arm `arm`
@@ -142,6 +153,10 @@ class World {
   void SetPointForce(int slot, const std::string& arm, const std::string& link, const Eigen::Vector3d& p_L,
                      const Eigen::Vector3d& F_W);
   void ClearPointForces() noexcept;
+  /// Changes the force of a slot set by SetPointForce [N, world frame]. Real-time safe.
+  void UpdatePointForce(int slot, const Eigen::Vector3d& F_W) noexcept {
+    if (slot >= 0 && slot < static_cast<int>(point_forces_.size())) point_forces_[slot].F_W = F_W;
+  }
   /// Id of payload `payload` of arm `arm` (a body of the scene); throws ConfigError listing the
   /// arm's payloads if there is none.
   int PayloadId(const std::string& arm, const std::string& payload) const;
@@ -170,6 +185,7 @@ class World {
   };
   std::array<PointForce, 8> point_forces_;
   std::vector<double> built_body_mass_, built_body_inertia_;  // as compiled, for SetPayloadFraction
+  std::vector<std::pair<int, int>> body_owner_;  // per MuJoCo body: (arm, index into its bodies) or (-1, -1)
 
   SceneConfig config_;
   mjModel* model_ = nullptr;

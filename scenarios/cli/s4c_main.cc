@@ -3,6 +3,7 @@
 #include "controller/model/dynamics.h"
 #include "scenarios/config.h"
 #include "scenarios/hold_run.h"
+#include "scenarios/door_study.h"
 #include "scenarios/evaluation.h"
 #include "scenarios/identification_report.h"
 #include "scenarios/parameter_file.h"
@@ -322,6 +323,26 @@ int Evaluate(const std::vector<std::string>& files, const std::string& out, int 
   return 0;
 }
 
+int Door(const std::string& file, const std::string& out, const std::string& controllers, double duration, bool render,
+         const std::string& camera) {
+  DoorStudyConfig c = LoadDoorStudy(ModelPath(file));
+  if (!controllers.empty()) c.settings.controllers = SplitList(controllers);
+  if (duration > 0) c.duration = duration;
+  if (!camera.empty()) c.render.camera = camera;
+  c.Validate();
+  const DoorStudyResult r = RunDoorStudy(c, out, render, [](int done, int total, const std::string& label) {
+    std::fprintf(stderr, "\r  door %d/%d %-12s", done, total, label.c_str());
+    std::fflush(stderr);
+  });
+  std::fprintf(stderr, "\n");
+  if (!r.render_note.empty()) std::fprintf(stderr, "note: %s\n", r.render_note.c_str());
+  const std::string note = WriteDoorReport(out, c, r);
+  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+  std::printf("door study: %zu controllers in %.1f s (%.0f simulated s); wrote %s/report.md\n", r.metrics.size(),
+              r.wall_seconds, r.simulated_seconds, out.c_str());
+  return 0;
+}
+
 int Sweep(const std::string& file, const std::string& parameter, const std::string& values_text,
           const std::string& controller, int magnitude, const std::string& out) {
   const ExperimentConfig e = LoadExperiment(ModelPath(file));
@@ -540,6 +561,17 @@ int main(int argc, char** argv) {
   sweep->add_option("--magnitude", sweep_magnitude, "magnitude index of the scenario")->capture_default_str();
   sweep->add_option("--out", sweep_out, "results folder")->capture_default_str();
 
+  CLI::App* door = app.add_subcommand("door", "the door-opening case study: every controller, scored, plotted and rendered");
+  std::string door_file = "scenarios/door.yaml", door_out = "results/door", door_controllers, door_camera;
+  double door_duration = 0;
+  bool door_no_render = false;
+  door->add_option("--scenario", door_file, "door scenario file")->capture_default_str();
+  door->add_option("--out", door_out, "results folder")->capture_default_str();
+  door->add_option("--controllers", door_controllers, "comma-separated subset, e.g. 2c-GC,4c-DC");
+  door->add_option("--duration", door_duration, "override the run length [s]");
+  door->add_option("--camera", door_camera, "camera of the scene to render from (default: the scenario's)");
+  door->add_flag("--no-render", door_no_render, "no key frames or videos");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (info->parsed()) return ModelInfo(info_args, info_json);
@@ -547,6 +579,7 @@ int main(int argc, char** argv) {
     if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix);
     if (base_params->parsed()) return BaseParams(base_args, terms, base_json);
     if (identify->parsed()) return Identify(identify_scene.scene, ia);
+    if (door->parsed()) return Door(door_file, door_out, door_controllers, door_duration, !door_no_render, door_camera);
     if (sweep->parsed()) return Sweep(sweep_file, sweep_param, sweep_values, sweep_controller, sweep_magnitude, sweep_out);
     if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_trials, eval_duration, eval_controllers);
     if (render->parsed()) return Render(render_args, render_out, q_leader, q_follower);

@@ -1,0 +1,39 @@
+# Door opening (the paper's Section IV-F): the operator model pulls the leader's handle along
+# the plan below. The follower presses the lever handle until the latch releases, pushes the
+# door open with its end effector, then slides the end effector past the door's free edge into
+# the doorway, so that the closer swings the door onto the forearm, which holds it open.
+name: door
+scene: scenes/door.yaml  # door.xml: panel, hinge, closer, lever handle (dimensions there)
+duration: 24.0           # s
+start: [-0.3, -0.2, 0.0, 2.6]  # both arms; tool 0.15 m in front of the door, below the handle
+controllers: [2c-GC, 2c-DC, 4c-GC, 4c-DC, 2c-GC-FF, 2c-GC-LFB]
+force_gain: 0.5          # Cf (Table II)
+acceleration_scale: 0.25
+feedforward_at: other
+estimator: inverse_dynamics
+estimate_low_pass: 180.0
+door:
+  release_angle: 0.45    # rad of handle travel that retracts the latch bolt
+  play: 0.005            # rad the engaged bolt lets the door move
+  open_angle: 0.35       # rad (20 deg): "open"
+  contact_threshold: 1.0 # N, a link touches above this normal force
+operator:
+  stiffness: 600.0       # N/m, a human arm stiffened for manipulation (Burdet et al. 2001: 300-1000)
+  damping: 30.0          # N s/m (Tsuji et al. 1995)
+  hand_link: wam_tool    # leader link the hand holds
+  tool_link: wam_tool    # follower link the waypoints place
+  # Positions of the follower's tool in the scene's world frame [m] (the handle's lever runs
+  # from (1.095, -0.28, 0.75) to (1.095, -0.15, 0.75)); time to get there, then hold [s].
+  waypoints:
+    - {name: approach,  position: [1.03, -0.20, 0.86], time: 3.0, hold: 0.5}
+    - {name: grasp,     position: [1.085, -0.20, 0.79], time: 2.0, hold: 0.5}
+    - {name: turn,      position: [1.085, -0.20, 0.66], time: 2.0, hold: 0.5}
+    - {name: push,      position: [1.25, -0.18, 0.62], time: 2.0, hold: 0.0}
+    - {name: lower,     position: [1.30, -0.16, 0.50], time: 1.5, hold: 0.0}
+    - {name: push_wide, position: [1.55, -0.12, 0.50], time: 2.5, hold: 0.5}
+    - {name: through,   position: [1.52, -0.48, 0.50], time: 3.0, hold: 5.0}
+render:
+  camera: door
+  width: 640
+  height: 480
+  fps: 25

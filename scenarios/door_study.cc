@@ -1,0 +1,414 @@
+#include "scenarios/door_study.h"
+
+#include "controller/model/dynamics.h"
+#include "scenarios/config.h"
+#include "scenarios/scenario_fields.h"
+#include "scenarios/yaml_fields.h"
+#include "sim/offscreen_renderer.h"
+#include "sim/video_writer.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace s4c::scenarios {
+
+using namespace yaml;
+namespace fs = std::filesystem;
+
+const char* ToString(BodyPart part) {
+  switch (part) {
+    case BodyPart::kUpperArm: return "upper arm";
+    case BodyPart::kForearm: return "forearm";
+    case BodyPart::kEndEffector: return "end effector";
+    case BodyPart::kOther: return "base";
+  }
+  return "?";
+}
+
+namespace {
+
+// WAM link names to the parts the scoring tells apart: link 3 is the upper arm (shoulder to
+// elbow), link 4 the forearm, links 5-7 and the tool the wrist and end effector.
+BodyPart PartOf(const std::string& body) {
+  if (body.find("link3") != std::string::npos) return BodyPart::kUpperArm;
+  if (body.find("link4") != std::string::npos) return BodyPart::kForearm;
+  for (const char* p : {"link5", "link6", "link7", "tool"})
+    if (body.find(p) != std::string::npos) return BodyPart::kEndEffector;
+  return BodyPart::kOther;
+}
+
+// Minimum-jerk position fraction and its time derivative factor for tau in [0, 1].
+double MinJerk(double tau) { return tau * tau * tau * (10 - 15 * tau + 6 * tau * tau); }
+double MinJerkRate(double tau) { return 30 * tau * tau * (1 - 2 * tau + tau * tau); }
+
+// The hand's desired position over time: minimum-jerk moves between the mapped waypoints.
+class HandPlan {
+ public:
+  HandPlan(const Eigen::Vector3d& start, const std::vector<Waypoint>& waypoints, const std::vector<Eigen::Vector3d>& targets) {
+    Eigen::Vector3d from = start;
+    double t = 0;
+    for (size_t i = 0; i < waypoints.size(); ++i) {
+      segments_.push_back({t, waypoints[i].time, waypoints[i].hold, from, targets[i]});
+      t += waypoints[i].time + waypoints[i].hold;
+      from = targets[i];
+    }
+  }
+  // Desired position and velocity at t; `phase` = the waypoint being approached or held.
+  void At(double t, Eigen::Vector3d* x, Eigen::Vector3d* v, int* phase) const noexcept {
+    for (size_t i = 0; i < segments_.size(); ++i) {
+      const Segment& s = segments_[i];
+      if (t < s.start + s.move + s.hold || i + 1 == segments_.size()) {
+        const double tau = std::clamp((t - s.start) / s.move, 0.0, 1.0);
+        *x = s.from + MinJerk(tau) * (s.to - s.from);
+        *v = (tau > 0 && tau < 1 ? MinJerkRate(tau) / s.move : 0.0) * (s.to - s.from);
+        *phase = static_cast<int>(i);
+        return;
+      }
+    }
+  }
+  double ArrivalTime(int i) const { return segments_[i].start + segments_[i].move; }
+
+ private:
+  struct Segment {
+    double start, move, hold;
+    Eigen::Vector3d from, to;
+  };
+  std::vector<Segment> segments_;
+};
+
+Eigen::Isometry3d BodyPose(const mjModel* m, const mjData* d, const std::string& body) {
+  const int id = mj_name2id(m, mjOBJ_BODY, body.c_str());
+  if (id < 0) throw ConfigError("scene: no body '" + body + "'");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    X.translation()(r) = d->xpos[3 * id + r];
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = d->xmat[9 * id + 3 * r + c];
+  }
+  return X;
+}
+
+std::string Vec3(const Eigen::Vector3d& v) {
+  char b[96];
+  std::snprintf(b, sizeof(b), "[%.3f, %.3f, %.3f]", v.x(), v.y(), v.z());
+  return b;
+}
+
+// NRMSE over the samples where `mask` holds (and t >= from).
+JointVector MaskedNrmse(const std::vector<JointVector>& x, const std::vector<JointVector>& ref, const std::vector<char>& mask) {
+  std::vector<JointVector> a, b;
+  for (size_t k = 0; k < mask.size(); ++k)
+    if (mask[k]) a.push_back(x[k]), b.push_back(ref[k]);
+  if (a.empty()) {
+    JointVector n(ref.empty() ? 4 : static_cast<int>(ref[0].size()));
+    n.setConstant(std::nan(""));
+    return n;
+  }
+  return Nrmse(a, b, 0);
+}
+
+}  // namespace
+
+void DoorStudyConfig::Validate() const {
+  const std::string f = file.empty() ? "door study" : file;
+  if (!(duration > 0)) throw ConfigError(f + ": duration: expected > 0 s");
+  if (settings.start.size() != 4) throw ConfigError(f + ": start: expected 4 joint positions");
+  settings.ValidateControllerSettings(f);
+  try {
+    door.Validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(f + ": " + e.what());
+  }
+  if (!(open_angle > door.play)) throw ConfigError(f + ": door.open_angle: expected more than the latch's play");
+  if (!(contact_threshold > 0)) throw ConfigError(f + ": door.contact_threshold: expected > 0 N");
+  if (!(hand.stiffness > 0)) throw ConfigError(f + ": operator.stiffness: expected > 0 N/m");
+  if (!(hand.damping >= 0)) throw ConfigError(f + ": operator.damping: expected >= 0 N s/m");
+  if (hand.waypoints.empty()) throw ConfigError(f + ": operator.waypoints: expected at least one");
+  double plan = 0;
+  for (size_t i = 0; i < hand.waypoints.size(); ++i) {
+    const Waypoint& w = hand.waypoints[i];
+    const std::string at = f + ": operator.waypoints[" + std::to_string(i) + "] (" + w.name + ")";
+    if (!(w.time > 0)) throw ConfigError(at + ": time: expected > 0 s");
+    if (!(w.hold >= 0)) throw ConfigError(at + ": hold: expected >= 0 s");
+    plan += w.time + w.hold;
+  }
+  if (plan > duration + 1e-9)
+    throw ConfigError(f + ": operator.waypoints take " + std::to_string(plan) + " s, longer than duration " +
+                      std::to_string(duration) + " s");
+  if (render.width < 16 || render.height < 16 || render.width % 2 || render.height % 2)
+    throw ConfigError(f + ": render: width and height: expected even sizes of at least 16 px");
+  if (!(render.fps > 0) || render.fps > 100) throw ConfigError(f + ": render.fps: expected 0 < fps <= 100");
+}
+
+DoorStudyConfig LoadDoorStudy(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot read the scenario file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  DoorStudyConfig c;
+  c.file = path;
+  c.settings.file = path;
+  auto from = [&](const char*) -> const std::string& { return path; };
+  c.name = String(Required(root, "name", path), path, "name");
+  if (root["scene"]) c.scene = String(root["scene"], path, "scene");
+  c.duration = Double(Required(root, "duration", path), path, "duration");
+  c.settings.start = Vector(Required(root, "start", path), path, "start", 4);
+  ReadControllerFields(root, from, &c.settings);
+  if (const YAML::Node d = root["door"]) {
+    if (d["release_angle"]) c.door.release_angle = Double(d["release_angle"], path, "door.release_angle");
+    if (d["play"]) c.door.play = Double(d["play"], path, "door.play");
+    if (d["open_angle"]) c.open_angle = Double(d["open_angle"], path, "door.open_angle");
+    if (d["contact_threshold"]) c.contact_threshold = Double(d["contact_threshold"], path, "door.contact_threshold");
+  }
+  const YAML::Node op = Required(root, "operator", path);
+  if (op["stiffness"]) c.hand.stiffness = Double(op["stiffness"], path, "operator.stiffness");
+  if (op["damping"]) c.hand.damping = Double(op["damping"], path, "operator.damping");
+  if (op["hand_link"]) c.hand.hand_link = String(op["hand_link"], path, "operator.hand_link");
+  if (op["tool_link"]) c.hand.tool_link = String(op["tool_link"], path, "operator.tool_link");
+  const YAML::Node wps = Required(op, "waypoints", path, "operator.");
+  if (!wps.IsSequence()) throw ConfigError(Where(path, wps, "operator.waypoints") + ": expected a list");
+  for (size_t i = 0; i < wps.size(); ++i) {
+    const std::string at = "operator.waypoints[" + std::to_string(i) + "].";
+    Waypoint w;
+    w.name = String(Required(wps[i], "name", path, at), path, at + "name");
+    w.position = Vector(Required(wps[i], "position", path, at), path, at + "position", 3).head<3>();
+    w.time = Double(Required(wps[i], "time", path, at), path, at + "time");
+    if (wps[i]["hold"]) w.hold = Double(wps[i]["hold"], path, at + "hold");
+    c.hand.waypoints.push_back(w);
+  }
+  if (const YAML::Node r = root["render"]) {
+    if (r["camera"]) c.render.camera = String(r["camera"], path, "render.camera");
+    if (r["width"]) c.render.width = static_cast<int>(Double(r["width"], path, "render.width"));
+    if (r["height"]) c.render.height = static_cast<int>(Double(r["height"], path, "render.height"));
+    if (r["fps"]) c.render.fps = Double(r["fps"], path, "render.fps");
+  }
+  c.Validate();
+  return c;
+}
+
+MappedPlan MapPlanToLeader(const DoorStudyConfig& config, sim::World& world) {
+  const sim::SimArm& follower = world.arm("follower");
+  const sim::SimArm& leader = world.arm("leader");
+  const RobotModel& fm = follower.model();
+  const RobotModel& lm = leader.model();
+  const int ftool = fm.LinkIndex(config.hand.tool_link);
+  const int ltool = lm.LinkIndex(config.hand.hand_link);
+  const Eigen::Isometry3d X_wf = BodyPose(world.model(), world.data(), "follower/" + fm.spec().base_link);
+  const Eigen::Isometry3d X_wl = BodyPose(world.model(), world.data(), "leader/" + lm.spec().base_link);
+  const JointVector lo = fm.lower_limits(), hi = fm.upper_limits();
+  const JointVector llo = lm.lower_limits(), lhi = lm.upper_limits();
+  DynamicsWorkspace fws(fm), lws(lm);
+  Jacobian J;
+  MappedPlan plan;
+  JointVector q = config.settings.start;
+  constexpr double kMargin = 0.05;  // rad inside the joint limits
+  for (size_t i = 0; i < config.hand.waypoints.size(); ++i) {
+    const Waypoint& w = config.hand.waypoints[i];
+    const Eigen::Vector3d target = X_wf.inverse() * w.position;
+    double err = 0;
+    // Damped least squares from the previous waypoint's solution, clamped to the limits.
+    for (int it = 0; it < 300; ++it) {
+      ForwardKinematics(fm, fws, q);
+      const Eigen::Vector3d e = target - LinkPose(fm, fws, ftool).translation();
+      err = e.norm();
+      if (err < 1e-4) break;
+      PointJacobian(fm, fws, ftool, Eigen::Vector3d::Zero(), &J);
+      const Eigen::MatrixXd Jp = J.topRows<3>();
+      const Eigen::VectorXd dq = Jp.transpose() * (Jp * Jp.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).ldlt().solve(e);
+      for (int j = 0; j < q.size(); ++j) q(j) = std::clamp(q(j) + dq(j), lo(j) + kMargin, hi(j) - kMargin);
+    }
+    const std::string at = config.file + ": operator.waypoints[" + std::to_string(i) + "] (" + w.name + ") at " + Vec3(w.position);
+    if (err > 2e-3) {
+      char b[64];
+      std::snprintf(b, sizeof(b), "%.3f", err);
+      throw ConfigError(at + ": outside the follower's workspace (its tool gets no closer than " + std::string(b) +
+                        " m within its joint limits), so the leader has no pose that takes it there");
+    }
+    for (int j = 0; j < q.size(); ++j)
+      if (q(j) < llo(j) || q(j) > lhi(j))
+        throw ConfigError(at + ": outside the leader's workspace (J" + std::to_string(j + 1) + " would be at " +
+                          std::to_string(q(j)) + " rad, beyond the leader's limits)");
+    ForwardKinematics(lm, lws, q);
+    plan.leader_targets.push_back(X_wl * LinkPose(lm, lws, ltool).translation());
+    plan.q.push_back(q);
+  }
+  return plan;
+}
+
+DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controller, const DoorRenderRequest& render) {
+  sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
+  scene.seed = config.settings.seed;
+  for (auto& arm : scene.arms) arm.q_initial = config.settings.start;
+  sim::World world(scene);
+  sim::Door door(world, config.door);
+  Bilateral system(world, MakeBilateralConfig(config.settings, controller));
+  const MappedPlan mapped = MapPlanToLeader(config, world);
+  sim::SimArm& leader = world.arm("leader");
+  sim::SimArm& follower = world.arm("follower");
+  const RobotModel& lm = leader.model();
+  const int hand_link = lm.LinkIndex(config.hand.hand_link);
+  const Eigen::Isometry3d X_wl = BodyPose(world.model(), world.data(), "leader/" + lm.spec().base_link);
+  const int hand_site = mj_name2id(world.model(), mjOBJ_SITE, ("leader/" + config.hand.hand_link).c_str());
+  if (hand_site < 0) throw ConfigError(config.file + ": operator.hand_link: the leader has no link '" + config.hand.hand_link + "'");
+  {
+    // The hand acts at the site of the hand link (its frame origin), on the body that carries it.
+    const mjModel* m = world.model();
+    const std::string body = mj_id2name(m, mjOBJ_BODY, m->site_bodyid[hand_site]);
+    const Eigen::Vector3d p_B(m->site_pos[3 * hand_site], m->site_pos[3 * hand_site + 1], m->site_pos[3 * hand_site + 2]);
+    world.SetPointForce(0, "leader", body.substr(std::string("leader/").size()), p_B, Eigen::Vector3d::Zero());
+  }
+  std::vector<BodyPart> parts;
+  for (const auto& b : follower.body_names()) parts.push_back(PartOf(b));
+  const Eigen::Vector3d hand_start(world.data()->site_xpos + 3 * hand_site);
+  const HandPlan plan(hand_start, config.hand.waypoints, mapped.leader_targets);
+
+  // Rendering: key frames at the task's events, and a video if ffmpeg is there.
+  std::unique_ptr<sim::OffscreenRenderer> renderer;
+  std::unique_ptr<sim::VideoWriter> video;
+  DoorLog log;
+  log.controller = controller;
+  if (!render.out_dir.empty()) {
+    fs::create_directories(render.out_dir);
+    renderer = std::make_unique<sim::OffscreenRenderer>(world.model(), config.render.width, config.render.height);
+    renderer->Render(world.data(), config.render.camera);  // fails early on an unknown camera
+    if (render.video && sim::VideoWriter::Available()) {
+      log.video = (fs::path(render.out_dir) / (controller + ".mp4")).string();
+      video = std::make_unique<sim::VideoWriter>(log.video, config.render.width, config.render.height, config.render.fps);
+    }
+  }
+  auto key_frame = [&](const std::string& event) {
+    if (!renderer) return;
+    const std::string file = (fs::path(render.out_dir) / (controller + "_" + event + ".png")).string();
+    sim::WritePng(file, renderer->Render(world.data(), config.render.camera));
+    log.key_frames.emplace_back(event, file);
+  };
+
+  const size_t cycles = static_cast<size_t>(std::lround(config.duration / world.control_period()));
+  for (auto* v : {&log.q_l, &log.q_f, &log.tau_h_hat, &log.tau_e_hat, &log.tau_h_true, &log.tau_e_true}) v->reserve(cycles);
+  DynamicsWorkspace ws(lm);
+  Jacobian J;
+  double next_frame = 0;
+  bool approached = false, unlatched = false, touched = false, opened = false;
+  mjtNum vel6[6];
+  for (size_t c = 0; c < cycles; ++c) {
+    const double t = world.time();
+    Eigen::Vector3d xd = Eigen::Vector3d::Zero(), vd = Eigen::Vector3d::Zero();
+    int phase = 0;
+    plan.At(t, &xd, &vd, &phase);
+    const Eigen::Vector3d x(world.data()->site_xpos + 3 * hand_site);
+    mj_objectVelocity(world.model(), world.data(), mjOBJ_SITE, hand_site, vel6, 0);
+    const Eigen::Vector3d v(vel6[3], vel6[4], vel6[5]);
+    const Eigen::Vector3d F = config.hand.stiffness * (xd - x) + config.hand.damping * (vd - v);
+    world.UpdatePointForce(0, F);
+    door.Update();
+    if (system.Cycle() == Status::kFault) {
+      if (log.faults == 0) {
+        const ArmSide& side = system.leader().supervisor().faulted() ? system.leader() : system.follower();
+        log.fault_description = std::string(&side == &system.leader() ? "leader" : "follower") + ": " +
+                                ToString(side.supervisor().fault()) + " at joint " +
+                                std::to_string(side.supervisor().fault_joint() + 1) + ", t = " + std::to_string(t) + " s";
+      }
+      ++log.faults;
+    }
+    log.t.push_back(t);
+    log.q_l.push_back(leader.TrueQ());
+    log.q_f.push_back(follower.TrueQ());
+    log.tau_h_hat.push_back(-system.leader().tau_ext());
+    log.tau_e_hat.push_back(system.follower().tau_ext());
+    // The hand's torque on the leader's joints: J^T F with F in the leader's base frame.
+    ForwardKinematics(lm, ws, leader.TrueQ());
+    PointJacobian(lm, ws, hand_link, Eigen::Vector3d::Zero(), &J);
+    log.tau_h_true.push_back(J.topRows<3>().transpose() * (X_wl.linear().transpose() * F));
+    log.tau_e_true.push_back(-follower.TrueContactTorque());
+    log.door_angle.push_back(door.angle());
+    log.handle_angle.push_back(door.handle_angle());
+    log.latched.push_back(door.latched());
+    std::array<double, kBodyParts> contact{};
+    for (size_t b = 0; b < parts.size(); ++b) contact[static_cast<int>(parts[b])] += follower.BodyContactForce()[b];
+    log.contact.push_back(contact);
+    log.hand_force.push_back(F);
+    log.hand_position.push_back(x);
+    log.hand_target.push_back(xd);
+    log.phase.push_back(phase);
+    log.hand_power.push_back(F.dot(v));
+
+    if (!approached && t >= plan.ArrivalTime(0)) approached = true, key_frame("approach");
+    if (!unlatched && !door.latched()) unlatched = true, key_frame("handle");
+    const double body = contact[static_cast<int>(BodyPart::kUpperArm)] + contact[static_cast<int>(BodyPart::kForearm)];
+    if (!touched && body > config.contact_threshold) touched = true, key_frame("contact");
+    if (!opened && door.angle() >= config.open_angle) opened = true, key_frame("open");
+    if (video && t >= next_frame) {
+      video->Write(renderer->Render(world.data(), config.render.camera));
+      next_frame += 1.0 / config.render.fps;
+    }
+  }
+  key_frame("end");
+  if (video) video->Close();
+  return log;
+}
+
+DoorMetrics ScoreDoor(const DoorStudyConfig& config, const DoorLog& log) {
+  DoorMetrics m;
+  m.controller = log.controller;
+  m.faults = log.faults;
+  m.fault_description = log.fault_description;
+  const size_t n = log.t.size();
+  const double dt = n > 1 ? log.t[1] - log.t[0] : 0.002;
+  std::vector<char> free(n), contact(n), body(n);
+  for (size_t k = 0; k < n; ++k) {
+    double total = 0;
+    for (int p = 0; p < kBodyParts; ++p) {
+      total += log.contact[k][p];
+      if (log.contact[k][p] > config.contact_threshold) m.contact_time[p] += dt;
+    }
+    const bool in_contact = total > config.contact_threshold;
+    const bool settled = log.t[k] >= 0.5;  // estimator and filter start-up
+    contact[k] = settled && in_contact;
+    free[k] = settled && !in_contact;
+    body[k] = settled && (log.contact[k][static_cast<int>(BodyPart::kUpperArm)] > config.contact_threshold ||
+                          log.contact[k][static_cast<int>(BodyPart::kForearm)] > config.contact_threshold);
+    m.contact_time_any += in_contact ? dt : 0.0;
+    m.peak_contact_force = std::max(m.peak_contact_force, total);
+    m.peak_hand_force = std::max(m.peak_hand_force, log.hand_force[k].norm());
+    m.operator_work += log.hand_power[k] * dt;
+    m.max_door_angle = std::max(m.max_door_angle, log.door_angle[k]);
+    if (std::isnan(m.time_to_unlatch) && !log.latched[k]) m.time_to_unlatch = log.t[k];
+    if (std::isnan(m.time_to_open) && log.door_angle[k] >= config.open_angle) m.time_to_open = log.t[k];
+  }
+  m.tracking_free = MaskedNrmse(log.q_f, log.q_l, free);
+  m.tracking_contact = MaskedNrmse(log.q_f, log.q_l, contact);
+  m.force_tracking_contact = MaskedNrmse(log.tau_e_hat, log.tau_h_hat, contact);
+  m.estimation_contact = MaskedNrmse(log.tau_e_hat, log.tau_e_true, contact);
+  m.estimation_body = MaskedNrmse(log.tau_e_hat, log.tau_e_true, body);
+  return m;
+}
+
+void DoorLog::WriteCsv(const std::string& path) const {
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+  if (!f) throw Error(path + ": cannot write the door log");
+  std::fprintf(f.get(), "t");
+  for (const char* g : {"q_l", "q_f", "tau_h_hat", "tau_e_hat", "tau_h_true", "tau_e_true"})
+    for (int j = 1; j <= 4; ++j) std::fprintf(f.get(), ",%s%d", g, j);
+  std::fprintf(f.get(), ",door_angle,handle_angle,latched,contact_upper_arm,contact_forearm,contact_end_effector,contact_base,"
+                        "hand_fx,hand_fy,hand_fz,hand_x,hand_y,hand_z,target_x,target_y,target_z,phase,hand_power\n");
+  for (size_t k = 0; k < t.size(); ++k) {
+    std::fprintf(f.get(), "%.3f", t[k]);
+    for (const auto* v : {&q_l, &q_f, &tau_h_hat, &tau_e_hat, &tau_h_true, &tau_e_true})
+      for (int j = 0; j < 4; ++j) std::fprintf(f.get(), ",%.6g", (*v)[k](j));
+    std::fprintf(f.get(), ",%.6g,%.6g,%d", door_angle[k], handle_angle[k], latched[k] ? 1 : 0);
+    for (double c : contact[k]) std::fprintf(f.get(), ",%.4g", c);
+    for (const auto* v : {&hand_force, &hand_position, &hand_target})
+      for (int i = 0; i < 3; ++i) std::fprintf(f.get(), ",%.6g", (*v)[k](i));
+    std::fprintf(f.get(), ",%d,%.6g\n", phase[k], hand_power[k]);
+  }
+}
+
+}  // namespace s4c::scenarios

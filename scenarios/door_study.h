@@ -1,0 +1,150 @@
+#pragma once
+// The door-opening case study (the paper's Section IV-F). An operator model holds the leader's
+// handle and pulls it along a task plan (approach, press the handle, push the door open, walk
+// the arm through); the follower turns the door handle and pushes the panel with its end
+// effector and then its forearm and upper arm. The operator feels the leader's force feedback,
+// so a controller's transparency changes what happens.
+//
+// Operator: a Cartesian spring-damper hand, F = K (x_d - x) + D (v_d - v), on the leader's
+// tool point, x_d moving from waypoint to waypoint with minimum-jerk profiles. The waypoints
+// are positions of the follower's tool in the world frame of the scene (where the door is);
+// they are mapped to the leader's workspace through the follower's inverse kinematics and the
+// leader's forward kinematics, since the controllers couple the arms joint by joint.
+//
+// Scoring uses the sim's truth: contacts per link (upper arm, forearm, end effector), the exact
+// contact torques on the follower, the hand's force on the leader.
+
+#include "scenarios/experiments.h"
+#include "sim/door.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace s4c::scenarios {
+
+struct Waypoint {
+  std::string name;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< follower tool, world frame [m]
+  double time = 2.0;  ///< to get there from the previous waypoint [s]
+  double hold = 0.0;  ///< to stay there [s]
+};
+
+struct OperatorConfig {
+  /// Hand stiffness and damping: a relaxed human arm holding a handle, about 300 N/m and
+  /// 20 N s/m at the endpoint (Mussa-Ivaldi, Hogan & Bizzi 1985, J Neurosci 5(10); Tsuji et
+  /// al. 1995, Biol Cybern 72; isotropic here).
+  double stiffness = 300.0;  ///< [N/m]
+  double damping = 20.0;     ///< [N s/m]
+  std::string hand_link = "wam_tool";  ///< leader link the hand holds
+  std::string tool_link = "wam_tool";  ///< follower link the waypoints place
+  std::vector<Waypoint> waypoints;
+};
+
+struct DoorRenderConfig {
+  std::string camera = "door";
+  int width = 640, height = 480;
+  double fps = 25.0;
+};
+
+struct DoorStudyConfig {
+  std::string file;  ///< the scenario file (for messages)
+  std::string name = "door";
+  std::string scene = "scenes/door.yaml";
+  double duration = 24.0;  ///< per run [s]
+  /// Controller settings (controllers, force gain, gains, estimator, ...) and the start pose.
+  ExperimentConfig settings;
+  sim::DoorConfig door;
+  double open_angle = 0.35;       ///< "open": the door past this angle [rad]
+  double contact_threshold = 1.0; ///< a link is in contact above this normal force [N]
+  OperatorConfig hand;
+  DoorRenderConfig render;
+  /// Throws ConfigError naming the file and the field.
+  void Validate() const;
+};
+
+/// Reads a door-study scenario file. Throws ConfigError naming the file, line and field.
+DoorStudyConfig LoadDoorStudy(const std::string& path);
+
+/// Link groups of the follower that the scoring tells apart.
+enum class BodyPart { kUpperArm, kForearm, kEndEffector, kOther };
+constexpr int kBodyParts = 4;
+const char* ToString(BodyPart part);
+
+/// One run's signals, one row per 2 ms cycle.
+struct DoorLog {
+  std::string controller;
+  std::vector<double> t;
+  std::vector<JointVector> q_l, q_f, tau_h_hat, tau_e_hat, tau_h_true, tau_e_true;
+  std::vector<double> door_angle, handle_angle;
+  std::vector<char> latched;
+  std::vector<std::array<double, kBodyParts>> contact;  ///< follower normal force per body part [N]
+  std::vector<Eigen::Vector3d> hand_force, hand_position, hand_target;  ///< on the leader, world [m, N]
+  std::vector<int> phase;        ///< index of the waypoint being approached or held
+  std::vector<double> hand_power; ///< F . v of the hand [W]
+  int faults = 0;
+  std::string fault_description;
+  std::vector<std::pair<std::string, std::string>> key_frames;  ///< (event, PNG file) written
+  std::string video;                                             ///< MP4 written, if any
+  void WriteCsv(const std::string& path) const;
+};
+
+struct DoorMetrics {
+  std::string controller;
+  // Per joint, J1-J4.
+  JointVector tracking_free, tracking_contact;  ///< NRMSE(q_f, q_l) [%] outside / during contact
+  JointVector force_tracking_contact;           ///< NRMSE(tau_e_hat, tau_h_hat) during contact [%]
+  JointVector estimation_contact;               ///< NRMSE(tau_e_hat, tau_e_true) during contact [%]
+  JointVector estimation_body;                  ///< the same while the forearm or upper arm touches [%]
+  // Task outcome.
+  double time_to_unlatch = NAN;  ///< [s], NaN if the latch never released
+  double time_to_open = NAN;     ///< first time past open_angle [s], NaN if never
+  double max_door_angle = 0;     ///< [rad]
+  double peak_contact_force = 0; ///< largest total normal force on the follower [N]
+  double operator_work = 0;      ///< integral of F . v of the hand [J]
+  double peak_hand_force = 0;    ///< [N]
+  std::array<double, kBodyParts> contact_time{};  ///< time each body part touched [s]
+  double contact_time_any = 0;   ///< [s]
+  int faults = 0;
+  std::string fault_description;
+  bool opened() const { return std::isfinite(time_to_open); }
+};
+
+/// What to render during a run; nothing when `out_dir` is empty.
+struct DoorRenderRequest {
+  std::string out_dir;   ///< key frames <controller>_<event>.png and <controller>.mp4 go here
+  bool video = true;     ///< also a video, when ffmpeg is available
+};
+
+/// The plan's waypoints mapped to the leader's tool in the world frame, and the follower's
+/// joint positions at each. Throws ConfigError naming the waypoint if the follower cannot reach
+/// it within its joint limits, or the leader cannot take the same joint positions.
+struct MappedPlan {
+  std::vector<Eigen::Vector3d> leader_targets;
+  std::vector<JointVector> q;
+};
+MappedPlan MapPlanToLeader(const DoorStudyConfig& config, sim::World& world);
+
+/// Runs one controller through the plan. Renders key frames (and a video) if asked.
+DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controller,
+                     const DoorRenderRequest& render = {});
+
+DoorMetrics ScoreDoor(const DoorStudyConfig& config, const DoorLog& log);
+
+struct DoorStudyResult {
+  std::vector<DoorMetrics> metrics;
+  std::vector<std::string> key_frame_files;  ///< relative to the output folder
+  std::string render_note;                   ///< e.g. "ffmpeg not found: PNG key frames only"
+  double wall_seconds = 0;
+  double simulated_seconds = 0;
+};
+
+/// Every controller of the file; logs, figures, key frames and videos under `out`.
+DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& out, bool render,
+                             const std::function<void(int, int, const std::string&)>& progress = {});
+
+/// report.md (scene, operator, per-phase tables, task outcome, figures, key frames), metrics.json
+/// and the figures (matplotlib) in `out`. Returns a note about the plots (empty when drawn).
+std::string WriteDoorReport(const std::string& out, const DoorStudyConfig& config, const DoorStudyResult& result);
+
+}  // namespace s4c::scenarios

@@ -1,0 +1,36 @@
+#pragma once
+// H.264 MP4 from rendered frames, piped into ffmpeg (no temporary files). ffmpeg is optional:
+// Available() says whether it is on the PATH, and callers fall back to PNG key frames.
+
+#include "sim/offscreen_renderer.h"
+
+#include <cstdio>
+#include <string>
+
+namespace s4c::sim {
+
+class VideoWriter {
+ public:
+  /// Whether an `ffmpeg` executable is on the PATH.
+  static bool Available();
+  /// Starts ffmpeg writing `path` (H.264, yuv420p, `fps` frames per second) from width x height
+  /// RGB frames. Throws s4c::Error if ffmpeg cannot be started or the size is odd (H.264's
+  /// 4:2:0 needs even sizes).
+  VideoWriter(const std::string& path, int width, int height, double fps);
+  ~VideoWriter();
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+  /// Appends one frame; throws s4c::Error on a size mismatch or a broken pipe.
+  void Write(const Image& frame);
+  /// Finishes the file; throws s4c::Error naming the path if ffmpeg failed. Idempotent.
+  void Close();
+  int frames() const noexcept { return frames_; }
+
+ private:
+  std::string path_;
+  int width_, height_;
+  FILE* pipe_ = nullptr;
+  int frames_ = 0;
+};
+
+}  // namespace s4c::sim

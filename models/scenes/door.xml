@@ -3,7 +3,7 @@
 
      Door: a 0.85 m x 2.0 m x 0.04 m panel of 12 kg (a hollow-core interior door) on a vertical
      hinge at (1.15, 0.45); it opens away from the follower (positive angle), against a door
-     closer: 4 N m/rad spring with 4 N m at the closed stop (a light-door closer, EN 1154 size 1 gives at least 9 N m), 3 N m s/rad damping.
+     closer: 9 N m at the closed stop (the least of an EN 1154 size-1 closer) rising by 4 N m/rad, 3 N m s/rad damping.
      Lever handle on the follower's side, pivot 0.12 m from the free edge at 0.75 m height (a
      door scaled to the arm's reach), lever 0.13 m long pointing to the hinge, return spring
      1 N m/rad with 0.3 N m preload, travel 0.9 rad.
@@ -28,7 +28,7 @@
             contype="1" conaffinity="2"/>
       <body name="door_panel" pos="0 0.45 0">
         <joint name="door_hinge" type="hinge" axis="0 0 1" limited="true" range="0 1.7"
-               stiffness="4" springref="-1.0" damping="3" armature="0.05"/>
+               stiffness="4" springref="-2.25" damping="3" armature="0.05"/>
         <inertial pos="0.02 -0.425 1.0" mass="12" diaginertia="4.72 4.0 0.724"/>
         <geom name="door_panel" type="box" size="0.02 0.425 1.0" pos="0.02 -0.425 1.0" rgba="0.85 0.8 0.7 1"
               contype="1" conaffinity="2"/>

@@ -1,0 +1,155 @@
+// The door case study: the latch, the operator plan, contact on the forearm in the follower's
+// sensorless estimate, and the messages for bad input.
+
+#include "scenarios/config.h"
+#include "scenarios/door_study.h"
+#include "sim/door.h"
+#include "tests/support/error_message.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace s4c::scenarios {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+std::string ScenarioFile(const std::string& name) {
+  return (fs::path(S4C_MODELS_DIR).parent_path() / "scenarios" / name).string();
+}
+
+// The door alone: pushed hard while latched it stays within the bolt's play; with the handle
+// pressed past the release angle it opens; released and pushed shut again it latches.
+TEST(Door, LatchHoldsUntilTheHandleIsTurned) {
+  sim::SceneConfig scene = LoadScene(ModelPath("scenes/door.yaml"));
+  for (auto& arm : scene.arms) arm.q_initial = arm.q_initial.size() ? arm.q_initial : JointVector::Zero(4);
+  sim::World world(scene);
+  for (int i = 0; i < world.arm_count(); ++i) world.arm(i).Hold();
+  sim::Door door(world, sim::DoorConfig{});
+  const mjModel* m = world.model();
+  const int panel = mj_name2id(m, mjOBJ_BODY, "door_panel");
+  const int handle_dof = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "door_handle")];
+  ASSERT_GE(panel, 0);
+  auto run = [&](double seconds, double push, double handle_torque) {
+    double max_angle = 0;
+    for (int k = 0; k < static_cast<int>(seconds / world.control_period()); ++k) {
+      world.data()->xfrc_applied[6 * panel + 0] = push;  // +x: opening, 0.43 m from the hinge
+      world.data()->qfrc_applied[handle_dof] = handle_torque;
+      door.Update();
+      world.Step();
+      max_angle = std::max(max_angle, door.angle());
+    }
+    return max_angle;
+  };
+  // 30 N on the panel (about 13 N m about the hinge, three times the closer's preload).
+  EXPECT_LE(run(1.0, 30.0, 0.0), door.config().play + 3e-3);  // the limit is a soft constraint
+  EXPECT_TRUE(door.latched());
+  // Handle pressed short of the release angle: still latched.
+  EXPECT_LE(run(1.0, 30.0, 0.35), door.config().play + 3e-3);
+  EXPECT_LT(door.handle_angle(), door.config().release_angle);
+  EXPECT_TRUE(door.latched());
+  // Pressed past it: the bolt retracts and the door swings open.
+  EXPECT_GT(run(1.5, 30.0, 1.5), 0.2);
+  EXPECT_FALSE(door.latched());
+  // Handle released, door left to its closer: it shuts and latches again.
+  run(6.0, 0.0, 0.0);
+  EXPECT_LE(door.angle(), door.config().play + 3e-3);
+  EXPECT_TRUE(door.latched());
+}
+
+// One run of the default plan under 4c-DC (no rendering).
+class DoorRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    config_ = LoadDoorStudy(ScenarioFile("door.yaml"));
+    log_ = RunDoorTrial(config_, "4c-DC");
+    metrics_ = ScoreDoor(config_, log_);
+  }
+  static DoorStudyConfig config_;
+  static DoorLog log_;
+  static DoorMetrics metrics_;
+};
+DoorStudyConfig DoorRun::config_;
+DoorLog DoorRun::log_;
+DoorMetrics DoorRun::metrics_;
+
+TEST_F(DoorRun, LatchHoldsUntilTheHandleReleasesItThenTheDoorOpens) {
+  EXPECT_EQ(metrics_.faults, 0) << metrics_.fault_description;
+  ASSERT_TRUE(std::isfinite(metrics_.time_to_unlatch));
+  bool pushed_while_latched = false;
+  for (size_t k = 0; k < log_.t.size(); ++k) {
+    if (!log_.latched[k]) continue;
+    EXPECT_LE(log_.door_angle[k], config_.door.play + 1e-3) << "t = " << log_.t[k];
+    EXPECT_LT(log_.handle_angle[k], config_.door.release_angle + 0.02) << "t = " << log_.t[k];
+    pushed_while_latched = pushed_while_latched || log_.contact[k][static_cast<int>(BodyPart::kEndEffector)] > 1.0;
+  }
+  EXPECT_TRUE(pushed_while_latched);  // the tool was on the handle before the bolt gave
+  EXPECT_TRUE(metrics_.opened());
+  EXPECT_GT(metrics_.time_to_open, metrics_.time_to_unlatch);
+}
+
+TEST_F(DoorRun, ForearmContactShowsUpInTheFollowersEstimate) {
+  // Samples where only the forearm touches: the closer presses the door onto it.
+  const int fa = static_cast<int>(BodyPart::kForearm), ee = static_cast<int>(BodyPart::kEndEffector);
+  JointVector mean_true = JointVector::Zero(4), mean_hat = JointVector::Zero(4);
+  int n = 0;
+  for (size_t k = 0; k < log_.t.size(); ++k) {
+    if (log_.contact[k][fa] < 2.0 || log_.contact[k][ee] > 0.0) continue;
+    mean_true += log_.tau_e_true[k];
+    mean_hat += log_.tau_e_hat[k];
+    ++n;
+  }
+  ASSERT_GT(n, 1000) << "less than two seconds of forearm-only contact";
+  mean_true /= n;
+  mean_hat /= n;
+  // The door pushes the forearm sideways, mostly about J1; the estimate sees the push. The
+  // part it misses at J1 is held by J1's stiction (3.7 N m), which no motor current shows.
+  EXPECT_GT(mean_true(0), 3.0);
+  EXPECT_GT(mean_hat(0), 0.5 * mean_true(0));
+  EXPECT_NEAR(mean_hat(2), mean_true(2), 0.3 * std::fabs(mean_true(2)) + 0.1);
+  EXPECT_LT((mean_hat - mean_true).norm(), 0.4 * mean_true.norm()) << "hat " << mean_hat.transpose() << ", true "
+                                                                    << mean_true.transpose();
+  for (int j = 0; j < 4; ++j) EXPECT_LT(metrics_.estimation_body(j), 25.0) << "J" << j + 1;
+}
+
+std::string Mutated(const std::string& from, const std::string& to) {
+  std::ifstream in(ScenarioFile("door.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const fs::path p = fs::temp_directory_path() / ("s4c_door_" + std::to_string(getpid()) + ".yaml");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(DoorFiles, BadInputIsRefusedWithFileAndField) {
+  // A waypoint beyond the arm's reach names the waypoint and says why.
+  const std::string far = Mutated("position: [1.52, -0.48, 0.50]", "position: [2.4, -0.48, 0.50]");
+  DoorStudyConfig c = LoadDoorStudy(far);
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { RunDoorTrial(c, "4c-DC"); }),
+              ::testing::AllOf(HasSubstr(far), HasSubstr("(through)"), HasSubstr("outside the follower's workspace")));
+  // A camera the scene does not have: the message lists the cameras.
+  const std::string camera = Mutated("camera: door", "camera: kitchen");
+  c = LoadDoorStudy(camera);
+  const fs::path out = fs::temp_directory_path() / ("s4c_door_render_" + std::to_string(getpid()));
+  EXPECT_THAT(testing::ErrorMessage<Error>([&] { RunDoorTrial(c, "4c-DC", {out.string(), false}); }),
+              ::testing::AllOf(HasSubstr("kitchen"), HasSubstr("door_top")));
+  const std::string slow = Mutated("time: 3.0, hold: 5.0", "time: 3.0, hold: 50.0");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadDoorStudy(slow); }), HasSubstr("longer than duration"));
+  const std::string soft = Mutated("stiffness: 600.0", "stiffness: -600.0");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadDoorStudy(soft); }), HasSubstr("operator.stiffness"));
+  const std::string missing = Mutated("position: [1.03, -0.20, 0.86], ", "");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadDoorStudy(missing); }),
+              HasSubstr("operator.waypoints[0].position: missing"));
+  fs::remove_all(out);
+  fs::remove(far);
+}
+
+}  // namespace
+}  // namespace s4c::scenarios

@@ -142,6 +142,7 @@ BilateralConfig MakeBilateralConfig(const ExperimentConfig& config, const std::s
     s->estimator.output_low_pass = config.estimate_low_pass;
   }
   bc.link = config.link;
+  bc.parameters_dir = config.parameters_dir;
   return bc;
 }
 

@@ -48,6 +48,8 @@ struct ExperimentConfig {
   double estimate_low_pass = 180.0;   ///< output low-pass of the external-torque estimates [rad/s]
   LinkConfig link;
   unsigned seed = 1;
+  /// Where the controllers' identified parameters are (<arm>_coulomb.yaml); empty: models/ident.
+  std::string parameters_dir;
 
   int magnitudes() const { return kind == ExperimentKind::kFreeMotion ? static_cast<int>(amplitudes.size()) : static_cast<int>(weights.size()); }
   /// Throws ConfigError naming the file and the field.

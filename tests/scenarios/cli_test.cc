@@ -146,5 +146,45 @@ TEST(Cli, EvaluateWritesMetricsReportAndTrialLogs) {
   EXPECT_NE(bad.out.find("9c-XX"), std::string::npos) << bad.out;
 }
 
+TEST(Cli, DoorWithoutFfmpegRendersKeyFramesAndSaysSoOnce) {
+  const fs::path dir = TempDir("door");
+  // An empty PATH hides any ffmpeg; the plots use /usr/bin/python3 by its full path.
+  const std::string cmd = "PATH=/nonexistent " + std::string(S4C_S4C_BINARY) + " door --controllers 2c-GC,4c-DC --out " +
+                          dir.string() + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), &pclose);
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
+  ASSERT_EQ(WEXITSTATUS(pclose(pipe.release())), 0) << out;
+  size_t notes = 0;
+  for (size_t at = out.find("ffmpeg not found"); at != std::string::npos; at = out.find("ffmpeg not found", at + 1)) ++notes;
+  EXPECT_EQ(notes, 1u) << out;
+  for (const char* f : {"report.md", "metrics.json", "trials/4c-DC.csv", "renders/4c-DC_approach.png",
+                        "renders/4c-DC_handle.png", "renders/4c-DC_contact.png", "renders/4c-DC_open.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_FALSE(fs::exists(dir / "renders" / "4c-DC.mp4"));
+  const Result camera = S4c("door --controllers 4c-DC --camera nowhere --out " + dir.string());
+  EXPECT_EQ(camera.code, 2);
+  EXPECT_NE(camera.out.find("nowhere"), std::string::npos) << camera.out;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ReproduceRunsTheChosenPartsAndRefusesUnknownOnes) {
+  const fs::path dir = TempDir("reproduce");
+  const Result bad = S4c("reproduce --only identify,doors --out " + dir.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("doors"), std::string::npos) << bad.out;
+  const Result r = S4c("reproduce --only door --no-render --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("shipped parameters"), std::string::npos) << r.out;  // nothing identified in dir
+  std::ifstream in(dir / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(report.find("## Door opening"), std::string::npos);
+  EXPECT_EQ(report.find("## Transparency"), std::string::npos);  // not asked for
+  EXPECT_TRUE(fs::exists(dir / "door" / "report.md"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace s4c

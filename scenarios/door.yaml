@@ -1,7 +1,8 @@
 # Door opening (the paper's Section IV-F): the operator model pulls the leader's handle along
 # the plan below. The follower presses the lever handle until the latch releases, pushes the
 # door open with its end effector, then slides the end effector past the door's free edge into
-# the doorway, so that the closer swings the door onto the forearm, which holds it open.
+# the doorway, so that the closer swings the door onto the forearm; sweeping the arm forward,
+# the forearm pushes the door open again.
 name: door
 scene: scenes/door.yaml  # door.xml: panel, hinge, closer, lever handle (dimensions there)
 duration: 24.0           # s
@@ -31,7 +32,8 @@ operator:
     - {name: push,      position: [1.25, -0.18, 0.62], time: 2.0, hold: 0.0}
     - {name: lower,     position: [1.30, -0.16, 0.50], time: 1.5, hold: 0.0}
     - {name: push_wide, position: [1.55, -0.12, 0.50], time: 2.5, hold: 0.5}
-    - {name: through,   position: [1.52, -0.48, 0.50], time: 3.0, hold: 5.0}
+    - {name: through,   position: [1.52, -0.48, 0.50], time: 3.0, hold: 1.0}
+    - {name: sweep,     position: [1.60, -0.38, 0.50], time: 3.0, hold: 2.0}
 render:
   camera: door
   width: 640

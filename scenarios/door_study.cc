@@ -98,7 +98,7 @@ std::string Vec3(const Eigen::Vector3d& v) {
   return b;
 }
 
-// NRMSE over the samples where `mask` holds (and t >= from).
+// NRMSE over the samples where `mask` holds.
 JointVector MaskedNrmse(const std::vector<JointVector>& x, const std::vector<JointVector>& ref, const std::vector<char>& mask) {
   std::vector<JointVector> a, b;
   for (size_t k = 0; k < mask.size(); ++k)

@@ -14,3 +14,6 @@ target_link_libraries(bench_identification PRIVATE s4c::scenarios benchmark::ben
 
 add_executable(bench_bilateral_cycle bench_bilateral_cycle.cc)
 target_link_libraries(bench_bilateral_cycle PRIVATE s4c::scenarios s4c_warnings)
+
+add_executable(bench_door bench_door.cc)
+target_link_libraries(bench_door PRIVATE s4c::scenarios benchmark::benchmark s4c_warnings)

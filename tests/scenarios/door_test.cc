@@ -140,7 +140,7 @@ TEST(DoorFiles, BadInputIsRefusedWithFileAndField) {
   const fs::path out = fs::temp_directory_path() / ("s4c_door_render_" + std::to_string(getpid()));
   EXPECT_THAT(testing::ErrorMessage<Error>([&] { RunDoorTrial(c, "4c-DC", {out.string(), false}); }),
               ::testing::AllOf(HasSubstr("kitchen"), HasSubstr("door_top")));
-  const std::string slow = Mutated("time: 3.0, hold: 5.0", "time: 3.0, hold: 50.0");
+  const std::string slow = Mutated("time: 3.0, hold: 2.0", "time: 3.0, hold: 50.0");
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadDoorStudy(slow); }), HasSubstr("longer than duration"));
   const std::string soft = Mutated("stiffness: 600.0", "stiffness: -600.0");
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadDoorStudy(soft); }), HasSubstr("operator.stiffness"));

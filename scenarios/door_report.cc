@@ -145,11 +145,23 @@ std::string WriteDoorReport(const std::string& out, const DoorStudyConfig& c, co
     md << "\n";
     if (t < 3) md << "Best (J2/J4, runs without a fault): **" << (best[t].empty() ? "none" : best[t]) << "**.\n\n";
   }
+  // Whole-body contact seen by the estimate: every run has forearm or upper-arm contact and the
+  // follower's estimate follows the exact contact torques there.
+  bool body_seen = true;
+  double worst_body = 0, least_body_time = INFINITY;
+  for (const auto& m : r.metrics) {
+    const double t = m.contact_time[static_cast<int>(BodyPart::kForearm)] + m.contact_time[static_cast<int>(BodyPart::kUpperArm)];
+    least_body_time = std::min(least_body_time, t);
+    worst_body = std::max(worst_body, Headline(m.estimation_body));
+    body_seen = body_seen && t > 0.5 && Headline(m.estimation_body) < 25.0;
+  }
   md << "## Against the paper\n\n"
      << "| the paper's finding | sim | agrees |\n|---|---|---|\n"
-     << "| the door opens with contact along the follower's links, seen by the sensorless estimate | "
-     << (all_open ? "opens under every controller" : "does not open under every controller") << " | "
-     << (all_open ? "yes" : "**no**") << " |\n"
+     << "| the door opens under every controller | " << (all_open ? "opens under every controller" : "does not open under every controller")
+     << " | " << (all_open ? "yes" : "**no**") << " |\n"
+     << "| contact along the follower's links shows in the sensorless estimate | forearm or upper arm in contact for at least "
+     << F(least_body_time) << " s in every run; estimation NRMSE there at most " << F(worst_body) << " % (J2/J4) | "
+     << (body_seen ? "yes" : "**no**") << " |\n"
      << "| 4c-DC tracks position best, in free motion and in contact | best: " << best[0] << " (free), " << best[1]
      << " (contact) | " << (best[0] == "4c-DC" && best[1] == "4c-DC" ? "yes" : "**no**") << " |\n"
      << "| 4c-DC tracks force best in contact | best: " << best[2] << " | " << (best[2] == "4c-DC" ? "yes" : "**no**")

@@ -6,6 +6,13 @@
 
 namespace s4c::scenarios {
 
+std::string DescribeFault(const Bilateral& system, double t) {
+  const bool leader = system.leader().supervisor().faulted();
+  const ArmSide& side = leader ? system.leader() : system.follower();
+  return std::string(leader ? "leader" : "follower") + ": " + ToString(side.supervisor().fault()) + " at joint " +
+         std::to_string(side.supervisor().fault_joint() + 1) + ", t = " + std::to_string(t) + " s";
+}
+
 SupervisorConfig DefaultSupervisor(const RobotModel& model) {
   SupervisorConfig s;
   s.torque_limit = model.effort_limits();

@@ -52,6 +52,9 @@ class Bilateral {
   std::uint64_t cycle_ = 0;
 };
 
+/// Which side faulted, why, at which joint: "follower: velocity limit at joint 4, t = 1.44 s".
+std::string DescribeFault(const Bilateral& system, double t);
+
 /// The supervisor limits of an arm from its model: effort limits, joint limits, and velocity
 /// limits of 1.5 x the URDF's (the guard trips only on runaway motion).
 SupervisorConfig DefaultSupervisor(const RobotModel& model);

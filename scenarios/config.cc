@@ -37,6 +37,15 @@ std::string Resolve(const std::string& base_file, const std::string& relative) {
 
 }  // namespace
 
+std::string RunPlotScript(const std::string& script, const std::vector<std::string>& args) {
+  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  static const bool matplotlib = std::system((py + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) == 0;
+  if (!matplotlib) return py + " with matplotlib not found: plots skipped";
+  std::string cmd = py + " '" + (fs::path(ModelsDir()).parent_path() / "scripts" / script).string() + "'";
+  for (const auto& a : args) cmd += " '" + a + "'";
+  return std::system((cmd + " > /dev/null 2>&1").c_str()) == 0 ? "" : "plot script failed: " + cmd;
+}
+
 std::string ModelsDir() {
   if (const char* env = std::getenv("S4C_MODELS")) return env;
   return S4C_MODELS_DIR;

@@ -38,6 +38,11 @@ std::string ModelsDir();
 /// ModelsDir() (for scenarios/*.yaml).
 std::string ModelPath(const std::string& relative);
 
+/// Runs scripts/<script> of the checkout with `args` (each quoted) under Debian's /usr/bin/python3,
+/// where python3-matplotlib lives (another python3 may come first on PATH). Returns "" when the
+/// script ran, else a one-line note: matplotlib missing, or the command that failed.
+std::string RunPlotScript(const std::string& script, const std::vector<std::string>& args);
+
 /// Splits "a,b,c" or "a b c" into its items.
 std::vector<std::string> SplitList(const std::string& text);
 

@@ -186,12 +186,7 @@ std::string WriteDoorReport(const std::string& out, const DoorStudyConfig& c, co
   std::ofstream(fs::path(out) / "metrics.json") << j.dump(1) << "\n";
   std::ofstream(fs::path(out) / "report.md") << md.str();
 
-  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  if (std::system((py + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) != 0)
-    return py + " with matplotlib not found: door figures skipped";
-  const std::string script = (fs::path(ModelsDir()).parent_path() / "scripts" / "plot_door.py").string();
-  const std::string cmd = py + " '" + script + "' '" + out + "'";
-  return std::system(cmd.c_str()) == 0 ? "" : "door figures failed: " + cmd;
+  return RunPlotScript("plot_door.py", {out});
 }
 
 }  // namespace s4c::scenarios

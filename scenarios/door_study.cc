@@ -145,14 +145,7 @@ void DoorStudyConfig::Validate() const {
 }
 
 DoorStudyConfig LoadDoorStudy(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read the scenario file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = yaml::LoadFile(path, "scenario file");
   DoorStudyConfig c;
   c.file = path;
   c.settings.file = path;
@@ -310,12 +303,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
     world.UpdatePointForce(0, F);
     door.Update();
     if (system.Cycle() == Status::kFault) {
-      if (log.faults == 0) {
-        const ArmSide& side = system.leader().supervisor().faulted() ? system.leader() : system.follower();
-        log.fault_description = std::string(&side == &system.leader() ? "leader" : "follower") + ": " +
-                                ToString(side.supervisor().fault()) + " at joint " +
-                                std::to_string(side.supervisor().fault_joint() + 1) + ", t = " + std::to_string(t) + " s";
-      }
+      if (log.faults == 0) log.fault_description = DescribeFault(system, t);
       ++log.faults;
     }
     log.t.push_back(t);

@@ -274,12 +274,7 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
   md << "Wall time of the whole evaluation: " << F(r.wall_seconds) << " s.\n";
   std::ofstream(fs::path(out) / "metrics.json") << j.dump(1) << "\n";
   std::ofstream(fs::path(out) / "report.md") << md.str();
-  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  if (std::system((py + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) != 0)
-    return py + " with matplotlib not found: bar charts skipped";
-  const std::string script = (fs::path(ModelsDir()).parent_path() / "scripts" / "plot_evaluation.py").string();
-  const std::string cmd = py + " '" + script + "' '" + (fs::path(out) / "metrics.json").string() + "' '" + out + "'";
-  return std::system(cmd.c_str()) == 0 ? "" : "bar charts failed: " + cmd;
+  return RunPlotScript("plot_evaluation.py", {(fs::path(out) / "metrics.json").string(), out});
 }
 
 std::vector<SweepPoint> RunSweep(const ExperimentConfig& experiment, const std::string& controller,
@@ -340,9 +335,7 @@ std::string WriteSweepReport(const std::string& out, const ExperimentConfig& e, 
   }
   md << "\nFirst unstable value: " << (std::isnan(first_unstable) ? "none in the range" : F(first_unstable))
      << "; first non-passive value: " << (std::isnan(first_active) ? "none in the range" : F(first_active)) << ".\n";
-  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string script = (fs::path(ModelsDir()).parent_path() / "scripts" / "plot_sweep.py").string();
-  if (std::system((py + " '" + script + "' '" + base + ".csv' '" + base + ".png' > /dev/null 2>&1").c_str()) == 0)
+  if (RunPlotScript("plot_sweep.py", {base + ".csv", base + ".png"}).empty())
     md << "\n![sweep](" << fs::path(base).filename().string() << ".png)\n";
   std::ofstream(base + ".md") << md.str();
   return md.str();

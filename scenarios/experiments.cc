@@ -70,19 +70,6 @@ void ExperimentConfig::ValidateControllerSettings(const std::string& f) const {
   link.Validate();
 }
 
-namespace {
-
-YAML::Node ReadScenarioYaml(const std::string& path) {
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read the scenario file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
-}
-
-}  // namespace
 
 void ReadControllerFields(const YAML::Node& root, const std::function<const std::string&(const char*)>& from,
                           ExperimentConfig* out) {
@@ -147,13 +134,13 @@ BilateralConfig MakeBilateralConfig(const ExperimentConfig& config, const std::s
 }
 
 ExperimentConfig LoadExperiment(const std::string& path) {
-  YAML::Node root = ReadScenarioYaml(path);
+  YAML::Node root = yaml::LoadFile(path, "scenario file");
   // `base: other.yaml` (relative to this file) supplies every top-level field this file does not
   // set, so a variant states only what differs. Each field's errors name the file it came from.
   std::map<std::string, std::string> origin;
   if (const YAML::Node b = root["base"]) {
     const std::string base_path = (std::filesystem::path(path).parent_path() / String(b, path, "base")).string();
-    const YAML::Node base = ReadScenarioYaml(base_path);
+    const YAML::Node base = yaml::LoadFile(base_path, "scenario file");
     if (base["base"]) throw ConfigError(Where(base_path, base["base"], "base") + ": a base file cannot have a base itself");
     for (const auto& kv : base) {
       const std::string key = kv.first.as<std::string>();
@@ -253,11 +240,8 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
     }
     if (system.Cycle() == Status::kFault) {
       if (log.fault_cycle < 0) {
-        const ArmSide& side = system.leader().supervisor().faulted() ? system.leader() : system.follower();
         log.fault_cycle = static_cast<long>(c);
-        log.fault_description = std::string(&side == &system.leader() ? "leader" : "follower") + ": " +
-                                ToString(side.supervisor().fault()) + " at joint " +
-                                std::to_string(side.supervisor().fault_joint() + 1) + ", t = " + std::to_string(t) + " s";
+        log.fault_description = DescribeFault(system, t);
       }
       ++log.faults;
     }

@@ -58,9 +58,6 @@ std::string WriteIdentificationReport(const std::string& dir, const std::vector<
                                       const std::vector<std::string>& parameter_files) {
   fs::create_directories(dir);
   std::string plots_note;
-  // Debian's python3-matplotlib lives with /usr/bin/python3, which may not be first on PATH.
-  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const bool python = std::system((py + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) == 0;
   std::ostringstream md;
   md << "# Inverse-dynamics identification\n\n"
      << "Each arm is excited along an optimized finite Fourier series (eq. 20), tracked by joint PID "
@@ -127,19 +124,15 @@ std::string WriteIdentificationReport(const std::string& dir, const std::vector<
       }
       f.close();
       const std::string png = "validation_" + r.arm + ".png";
-      if (python) {
-        const std::string script = (fs::path(ModelsDir()).parent_path() / "scripts" / "plot_identification.py").string();
-        const std::string cmd = py + " '" + script + "' '" + csv + "' '" + (fs::path(dir) / png).string() + "' '" +
-                                r.arm + ": validation trajectory 1' > /dev/null 2>&1";
-        if (std::system(cmd.c_str()) == 0)
-          md << "![" << r.arm << " validation](" << png << ")\n\n";
-        else
-          plots_note = "plot script failed: " + cmd;
-      }
+      const std::string note =
+          RunPlotScript("plot_identification.py", {csv, (fs::path(dir) / png).string(), r.arm + ": validation trajectory 1"});
+      if (note.empty())
+        md << "![" << r.arm << " validation](" << png << ")\n\n";
+      else
+        plots_note = note + " (CSV written)";
       md << "Measured and predicted torques of validation trajectory 1: `validation_" << r.arm << ".csv`.\n\n";
     }
   }
-  if (!python) plots_note = py + " with matplotlib not found: plots skipped (CSV written)";
   std::ofstream(fs::path(dir) / "report.md") << md.str();
   return plots_note;
 }

@@ -84,14 +84,7 @@ void WriteParameterFile(const std::string& path, const IdentificationResult& r) 
 }
 
 ParameterFile LoadParameterFile(const std::string& path, const RobotModel& model) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read the parameter file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = yaml::LoadFile(path, "parameter file");
   auto need = [&](const char* key) { return yaml::Required(root, key, path); };
   ParameterFile p;
   p.path = path;

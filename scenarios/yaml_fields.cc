@@ -4,6 +4,16 @@
 
 namespace s4c::scenarios::yaml {
 
+YAML::Node LoadFile(const std::string& path, const std::string& what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot read the " + what);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+}
+
 std::string Where(const std::string& file, const YAML::Node& node, const std::string& field) {
   std::string s = file;
   if (node.Mark().line >= 0) s += ":" + std::to_string(node.Mark().line + 1);

@@ -10,6 +10,9 @@
 
 namespace s4c::scenarios::yaml {
 
+/// Parses `path`; throws ConfigError "<path>: cannot read the <what>" or "<path>:<line>: not valid
+/// YAML: ...".
+YAML::Node LoadFile(const std::string& path, const std::string& what);
 /// "file:line: field".
 std::string Where(const std::string& file, const YAML::Node& node, const std::string& field);
 /// map[key]; throws ConfigError "...: <context><key>: missing".

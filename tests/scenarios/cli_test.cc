@@ -183,6 +183,14 @@ TEST(Cli, ReproduceRunsTheChosenPartsAndRefusesUnknownOnes) {
   EXPECT_NE(report.find("## Door opening"), std::string::npos);
   EXPECT_EQ(report.find("## Transparency"), std::string::npos);  // not asked for
   EXPECT_TRUE(fs::exists(dir / "door" / "report.md"));
+  // Parameters already in <out>/identify/params are reused, and then the controllers load them.
+  fs::create_directories(dir / "identify" / "params");
+  for (const char* f : {"leader.yaml", "follower.yaml", "leader_coulomb.yaml", "follower_coulomb.yaml"})
+    fs::copy_file(ModelFile(std::string("ident/") + f), dir / "identify" / "params" / f);
+  const Result again = S4c("reproduce --only identify --out " + dir.string());
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("reusing"), std::string::npos) << again.out;
+  EXPECT_EQ(again.out.find("shipped parameters"), std::string::npos) << again.out;
   fs::remove_all(dir);
 }
 

@@ -7,6 +7,7 @@
 
 #include "scenarios/evaluation.h"
 #include "scenarios/experiments.h"
+#include "tests/support/scenario_files.h"
 
 #include <gtest/gtest.h>
 
@@ -20,9 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ScenarioFile(const std::string& name) {
-  return (fs::path(S4C_MODELS_DIR).parent_path() / "scenarios" / name).string();
-}
+using testing::ScenarioFile;
 
 using Groups = std::vector<std::vector<std::string>>;
 

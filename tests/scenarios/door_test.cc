@@ -5,6 +5,7 @@
 #include "scenarios/door_study.h"
 #include "sim/door.h"
 #include "tests/support/error_message.h"
+#include "tests/support/scenario_files.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -19,9 +20,7 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string ScenarioFile(const std::string& name) {
-  return (fs::path(S4C_MODELS_DIR).parent_path() / "scenarios" / name).string();
-}
+using testing::ScenarioFile;
 
 // The door alone: pushed hard while latched it stays within the bolt's play; with the handle
 // pressed past the release angle it opens; released and pushed shut again it latches.
@@ -118,14 +117,7 @@ TEST_F(DoorRun, ForearmContactShowsUpInTheFollowersEstimate) {
 }
 
 std::string Mutated(const std::string& from, const std::string& to) {
-  std::ifstream in(ScenarioFile("door.yaml"));
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-  const fs::path p = fs::temp_directory_path() / ("s4c_door_" + std::to_string(getpid()) + ".yaml");
-  std::ofstream(p) << text;
-  return p.string();
+  return testing::MutatedScenario("door.yaml", from, to);
 }
 
 TEST(DoorFiles, BadInputIsRefusedWithFileAndField) {

@@ -4,6 +4,7 @@
 #include "scenarios/config.h"
 #include "scenarios/experiments.h"
 #include "tests/support/error_message.h"
+#include "tests/support/scenario_files.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,9 +19,7 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string ScenarioFile(const std::string& name) {
-  return (fs::path(S4C_MODELS_DIR).parent_path() / "scenarios" / name).string();
-}
+using testing::ScenarioFile;
 
 TEST(Metrics, WelchPValueMatchesTheStudentDistribution) {
   // t = -1.897, nu = 5.882; two-sided p by numerical integration of Student's t density: 0.10753.
@@ -75,14 +74,7 @@ TEST(ScenarioFiles, BaseFileErrorsNameTheirFile) {
 }
 
 std::string Mutated(const std::string& from, const std::string& to) {
-  std::ifstream in(ScenarioFile("hard_contact.yaml"));
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-  const fs::path p = fs::temp_directory_path() / ("s4c_scenario_" + std::to_string(getpid()) + ".yaml");
-  std::ofstream(p) << text;
-  return p.string();
+  return testing::MutatedScenario("hard_contact.yaml", from, to);
 }
 
 TEST(ScenarioFiles, BadValuesAreRefusedWithFileAndField) {

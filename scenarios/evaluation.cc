@@ -30,7 +30,9 @@ EvaluationResult RunEvaluation(const std::vector<ExperimentConfig>& experiments,
     for (const auto& c : e.controllers)
       for (int m = 0; m < e.magnitudes(); ++m)
         for (int t = 0; t < e.trials; ++t) {
-          const TrialLog log = RunTrial(e, c, m, t);
+          // The first trial of each controller is rendered at its end, from the scenario's camera.
+          const std::string png = !out.empty() && m == 0 && t == 0 ? (dir / (c + "_end.png")).string() : "";
+          const TrialLog log = RunTrial(e, c, m, t, png);
           TrialMetrics metrics = Score(e, log);
           metrics.controller = c;
           metrics.magnitude = m;
@@ -144,6 +146,9 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
           break;
         }
     md << "\n";
+    md << "Last frame of each controller's first trial (camera `" << ex.camera << "`):\n\n";
+    for (const auto& c : ex.controllers) md << "![" << c << "](trials/" << ex.name << "/" << c << "_end.png) ";
+    md << "\n\n";
     for (const Metric& m : Metrics(ex.kind)) {
       md << "### " << m.title << " [" << m.unit << "], ideal " << m.ideal << "\n\n| controller | J1 | J2 | J3 | J4 |\n|---|---|---|---|---|\n";
       for (const auto& c : ex.controllers) {

@@ -3,6 +3,7 @@
 #include "scenarios/config.h"
 #include "scenarios/scenario_fields.h"
 #include "scenarios/yaml_fields.h"
+#include "sim/offscreen_renderer.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -166,6 +167,7 @@ ExperimentConfig LoadExperiment(const std::string& path) {
   else
     throw ConfigError(Where(from("kind"), root["kind"], "kind") + ": expected free_motion or hard_contact, found '" + kind + "'");
   if (root["scene"]) c.scene = root["scene"].as<std::string>();
+  if (root["camera"]) c.camera = String(root["camera"], from("camera"), "camera");
   c.duration = Double(need(root, "duration", ""), from("duration"), "duration");
   c.start = Vector(need(root, "start", ""), from("start"), "start", 4);
   if (root["trials"]) c.trials = static_cast<int>(Double(root["trials"], from("trials"), "trials"));
@@ -193,7 +195,8 @@ ExperimentConfig LoadExperiment(const std::string& path) {
   return c;
 }
 
-TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial) {
+TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial,
+                  const std::string& end_png) {
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
   scene.seed = config.seed * 1000u + static_cast<unsigned>(magnitude) * 10u + static_cast<unsigned>(trial);
   for (auto& arm : scene.arms) arm.q_initial = config.start;
@@ -264,6 +267,10 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
     }
     // The follower pushes on its surroundings with minus the contact torque it receives.
     log.tau_e_true.push_back(-follower.TrueContactTorque());
+  }
+  if (!end_png.empty()) {
+    sim::OffscreenRenderer renderer(world.model(), 640, 480);
+    sim::WritePng(end_png, renderer.Render(world.data(), config.camera));
   }
   return log;
 }

@@ -25,6 +25,7 @@ struct ExperimentConfig {
   std::string name;
   ExperimentKind kind = ExperimentKind::kFreeMotion;
   std::string scene = "scenes/teleop.yaml";
+  std::string camera = "overview";   ///< the scene camera of the trials' renders
   double duration = 10.0;            ///< per trial [s]
   JointVector start;                 ///< both arms start here [rad]
   int trials = 3;
@@ -95,7 +96,9 @@ struct TrialMetrics {
 };
 
 /// Runs one trial of `controller`. Real-time rules hold inside the loop; the log is preallocated.
-TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial);
+/// With `end_png`, renders the last state from the experiment's camera to that file.
+TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial,
+                  const std::string& end_png = "");
 
 /// Metrics of a trial log.
 TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log);

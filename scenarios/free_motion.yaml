@@ -3,6 +3,7 @@
 name: free_motion
 kind: free_motion
 scene: scenes/teleop.yaml
+camera: overview        # scene camera of the renders
 duration: 8.0            # s per trial
 start: [0.0, 0.8, 0.0, 1.6]
 trials: 3

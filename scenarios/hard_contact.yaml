@@ -4,6 +4,7 @@
 name: hard_contact
 kind: hard_contact
 scene: scenes/hard_contact.yaml
+camera: scale_closeup   # scene camera of the renders
 duration: 6.0            # s per trial
 start: [0.0, 1.0, 0.0, 2.14]   # flange 1.5 cm above the platen
 trials: 3

@@ -6,6 +6,7 @@
 <mujoco model="s4c_hard_contact">
   <include file="teleop.xml"/>
   <worldbody>
+    <camera name="scale_closeup" pos="0.75 -1.1 0.9" xyaxes="0.894 -0.447 0 0.183 0.365 0.913" fovy="45"/>
     <body name="scale_stand" pos="1.333 0 0">
       <geom name="scale_stand" type="box" size="0.10 0.10 0.105" pos="0 0 0.105" rgba="0.45 0.35 0.25 1"
             contype="1" conaffinity="2"/>

@@ -620,7 +620,7 @@ int main(int argc, char** argv) {
   render->add_option("--q-follower", q_follower, "follower joint positions [rad] (default: home)");
 
   CLI::App* run = app.add_subcommand(
-      "run", "main job: lockstep run of both arms holding home; writes logs, metrics, renders, report");
+      "run", "smoke run: both arms holding home in lockstep; writes logs, metrics, renders, report");
   run_args.Add(run);
   double duration = 10.0;
   std::string run_out = "results/run";

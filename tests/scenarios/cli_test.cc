@@ -46,7 +46,10 @@ fs::path TempDir(const std::string& name) {
 TEST(Cli, HelpListsTheCommands) {
   const Result r = S4c("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* word : {"model", "render", "run"}) EXPECT_NE(r.out.find(word), std::string::npos) << r.out;
+  for (const char* word : {"model", "render", "run", "identify", "evaluate", "sweep", "door", "reproduce"})
+    EXPECT_NE(r.out.find(word), std::string::npos) << r.out;
+  const Result rep = S4c("reproduce --help");
+  for (const char* word : {"--only", "--reidentify", "--no-render"}) EXPECT_NE(rep.out.find(word), std::string::npos) << rep.out;
   const Result m = S4c("model --help");
   for (const char* word : {"info", "id", "mjcf"}) EXPECT_NE(m.out.find(word), std::string::npos) << m.out;
   const Result id = S4c("model id --help");

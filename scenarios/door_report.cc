@@ -58,6 +58,7 @@ DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& o
     for (const auto& [event, file] : log.key_frames) r.key_frame_files.push_back(fs::relative(file, out).string());
     if (!log.video.empty()) r.key_frame_files.push_back(fs::relative(log.video, out).string());
     r.simulated_seconds += log.t.empty() ? 0.0 : log.t.back();
+    r.door = log.door;
     ++done;
   }
   if (progress) progress(done, done, "");
@@ -97,11 +98,10 @@ std::string WriteDoorReport(const std::string& out, const DoorStudyConfig& c, co
      << "The operator model pulls the leader's handle along the plan of `" << c.file << "`; the follower presses the "
      << "lever handle, pushes the door and sweeps its forearm through the doorway. One run of " << F(c.duration)
      << " s per controller, Cf = " << F(c.settings.force_gain) << ", alpha = " << F(c.settings.acceleration_scale) << ".\n\n"
-     << "- Door (`models/scenes/door.xml`): 0.85 m x 2.0 m panel, 12 kg, closer 2 N m/rad with 0.4 N m preload and "
-        "3 N m s/rad damping; lever handle 0.13 m, return spring 1 N m/rad with 0.3 N m preload; the latch releases at "
-     << F(c.door.release_angle) << " rad of handle travel.\n"
+     << "- Door (`" << c.scene << "`): " << r.door << ".\n"
      << "- Operator: Cartesian spring-damper hand, K = " << F(c.hand.stiffness) << " N/m, D = " << F(c.hand.damping)
-     << " N s/m (a relaxed human arm: Mussa-Ivaldi, Hogan & Bizzi 1985; Tsuji et al. 1995), on the leader's `"
+     << " N s/m (a human arm stiffened for manipulation: Burdet et al. 2001, Mussa-Ivaldi et al. 1985; damping after "
+        "Tsuji et al. 1995), on the leader's `"
      << c.hand.hand_link << "`; waypoints:";
   for (const auto& w : c.hand.waypoints) md << " " << w.name;
   md << ".\n- Contact: a follower link with more than " << F(c.contact_threshold)

@@ -268,6 +268,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   std::unique_ptr<sim::VideoWriter> video;
   DoorLog log;
   log.controller = controller;
+  log.door = door.Describe();
   if (!render.out_dir.empty()) {
     fs::create_directories(render.out_dir);
     renderer = std::make_unique<sim::OffscreenRenderer>(world.model(), config.render.width, config.render.height);

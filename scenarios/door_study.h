@@ -31,11 +31,12 @@ struct Waypoint {
 };
 
 struct OperatorConfig {
-  /// Hand stiffness and damping: a relaxed human arm holding a handle, about 300 N/m and
-  /// 20 N s/m at the endpoint (Mussa-Ivaldi, Hogan & Bizzi 1985, J Neurosci 5(10); Tsuji et
-  /// al. 1995, Biol Cybern 72; isotropic here).
-  double stiffness = 300.0;  ///< [N/m]
-  double damping = 20.0;     ///< [N s/m]
+  /// Hand stiffness and damping at the endpoint, isotropic here: a human arm stiffened for
+  /// manipulation, a few hundred to about 1000 N/m (Burdet et al. 2001, Nature 414; about
+  /// 300 N/m relaxed: Mussa-Ivaldi, Hogan & Bizzi 1985, J Neurosci 5(10)), damping after Tsuji
+  /// et al. 1995, Biol Cybern 72.
+  double stiffness = 600.0;  ///< [N/m]
+  double damping = 30.0;     ///< [N s/m]
   std::string hand_link = "wam_tool";  ///< leader link the hand holds
   std::string tool_link = "wam_tool";  ///< follower link the waypoints place
   std::vector<Waypoint> waypoints;
@@ -86,6 +87,7 @@ struct DoorLog {
   std::string fault_description;
   std::vector<std::pair<std::string, std::string>> key_frames;  ///< (event, PNG file) written
   std::string video;                                             ///< MP4 written, if any
+  std::string door;                                              ///< sim::Door::Describe()
   void WriteCsv(const std::string& path) const;
 };
 
@@ -135,6 +137,7 @@ struct DoorStudyResult {
   std::vector<DoorMetrics> metrics;
   std::vector<std::string> key_frame_files;  ///< relative to the output folder
   std::string render_note;                   ///< e.g. "ffmpeg not found: PNG key frames only"
+  std::string door;                          ///< the door as simulated (sim::Door::Describe())
   double wall_seconds = 0;
   double simulated_seconds = 0;
 };

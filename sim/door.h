@@ -36,6 +36,9 @@ class Door {
   double handle_angle() const noexcept;  ///< handle travel [rad], 0 = at rest
   bool latched() const noexcept { return latched_; }
   const DoorConfig& config() const noexcept { return config_; }
+  /// The door as the scene builds it, for reports: panel size and mass, the closer's torque at
+  /// the stop, its rate and damping, the handle's spring and travel, the release angle.
+  std::string Describe() const;
 
  private:
   World& world_;

@@ -3,12 +3,14 @@
 #include "scenarios/config.h"
 #include "scenarios/hold_run.h"
 #include "sim/offscreen_renderer.h"
+#include "sim/video_writer.h"
 #include "sim/world.h"
 #include "tests/support/alloc_guard.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 namespace s4c::sim {
 namespace {
@@ -240,6 +242,25 @@ TEST(Renderer, OverviewShowsBothArms) {
   EXPECT_GT(blue, 200);
   EXPECT_GT(distinct, 320 * 240 / 2);  // not blank
   EXPECT_THROW(renderer.Render(world.data(), "no_such_camera"), Error);
+}
+
+// Runs where ffmpeg is installed (scripts/run installs it; CI does not).
+TEST(VideoWriter, PipesFramesIntoAnMp4) {
+  EXPECT_THROW(VideoWriter("/tmp/odd.mp4", 321, 240, 25), Error);  // H.264 4:2:0 needs even sizes
+  if (!VideoWriter::Available()) GTEST_SKIP() << "ffmpeg not installed";
+  World world(DefaultScene());
+  OffscreenRenderer renderer(world.model(), 320, 240);
+  const std::string path = ::testing::TempDir() + "s4c_video_test.mp4";
+  VideoWriter video(path, 320, 240, 25);
+  for (int k = 0; k < 10; ++k) {
+    world.Step();
+    video.Write(renderer.Render(world.data(), "overview"));
+  }
+  EXPECT_THROW(video.Write(Image{16, 16, std::vector<unsigned char>(16 * 16 * 3)}), Error);
+  video.Close();
+  EXPECT_EQ(video.frames(), 10);
+  EXPECT_GT(std::filesystem::file_size(path), 1000u);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

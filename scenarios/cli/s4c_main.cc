@@ -363,6 +363,7 @@ int Sweep(const std::string& file, const std::string& parameter, const std::stri
 
 // The section of a Markdown report from the heading starting with `heading` to the next heading
 // of the same level (empty if there is none).
+// Its relative links are rewritten to stay valid from the folder above the report's.
 std::string Section(const std::string& file, const std::string& heading) {
   std::ifstream in(file);
   std::string text((std::istreambuf_iterator<char>(in)), {});
@@ -370,7 +371,11 @@ std::string Section(const std::string& file, const std::string& heading) {
   if (at == std::string::npos) return "";
   const std::string level = heading.substr(0, heading.find(' ') + 1);
   const auto end = text.find("\n" + level, at + heading.size());
-  return text.substr(at, end == std::string::npos ? std::string::npos : end + 1 - at);
+  std::string section = text.substr(at, end == std::string::npos ? std::string::npos : end + 1 - at);
+  const std::string prefix = fs::path(file).parent_path().filename().string() + "/";
+  for (auto link = section.find("]("); link != std::string::npos; link = section.find("](", link + 2))
+    if (section.compare(link + 2, 4, "http") != 0 && section[link + 2] != '/') section.insert(link + 2, prefix);
+  return section;
 }
 
 int Reproduce(const std::string& out, const std::string& only, bool reidentify, bool render) {

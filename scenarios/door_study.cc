@@ -286,7 +286,13 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   };
 
   const size_t cycles = static_cast<size_t>(std::lround(config.duration / world.control_period()));
+  // The log is preallocated, so the loop allocates only when it renders.
   for (auto* v : {&log.q_l, &log.q_f, &log.tau_h_hat, &log.tau_e_hat, &log.tau_h_true, &log.tau_e_true}) v->reserve(cycles);
+  for (auto* v : {&log.t, &log.door_angle, &log.handle_angle, &log.hand_power}) v->reserve(cycles);
+  for (auto* v : {&log.hand_force, &log.hand_position, &log.hand_target}) v->reserve(cycles);
+  log.latched.reserve(cycles);
+  log.contact.reserve(cycles);
+  log.phase.reserve(cycles);
   DynamicsWorkspace ws(lm);
   Jacobian J;
   double next_frame = 0;

@@ -35,7 +35,8 @@ operator:
     - {name: through,   position: [1.52, -0.48, 0.50], time: 3.0, hold: 1.0}
     - {name: sweep,     position: [1.60, -0.38, 0.50], time: 3.0, hold: 2.0}
 render:
-  camera: door
+  camera: door           # key frames and video (door, door_far_side, door_top: models/scenes/door.xml)
+  also: [door_far_side]  # more key frames: the doorway seen from the far side
   width: 640
   height: 480
   fps: 25

@@ -179,6 +179,10 @@ DoorStudyConfig LoadDoorStudy(const std::string& path) {
   }
   if (const YAML::Node r = root["render"]) {
     if (r["camera"]) c.render.camera = String(r["camera"], path, "render.camera");
+    if (const YAML::Node a = r["also"]) {
+      if (!a.IsSequence()) throw ConfigError(Where(path, a, "render.also") + ": expected a list of camera names");
+      for (size_t i = 0; i < a.size(); ++i) c.render.also.push_back(String(a[i], path, "render.also[" + std::to_string(i) + "]"));
+    }
     if (r["width"]) c.render.width = static_cast<int>(Double(r["width"], path, "render.width"));
     if (r["height"]) c.render.height = static_cast<int>(Double(r["height"], path, "render.height"));
     if (r["fps"]) c.render.fps = Double(r["fps"], path, "render.fps");
@@ -273,6 +277,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
     fs::create_directories(render.out_dir);
     renderer = std::make_unique<sim::OffscreenRenderer>(world.model(), config.render.width, config.render.height);
     renderer->Render(world.data(), config.render.camera);  // fails early on an unknown camera
+    for (const auto& c : config.render.also) renderer->Render(world.data(), c);
     if (render.video && sim::VideoWriter::Available()) {
       log.video = (fs::path(render.out_dir) / (controller + ".mp4")).string();
       video = std::make_unique<sim::VideoWriter>(log.video, config.render.width, config.render.height, config.render.fps);
@@ -283,6 +288,11 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
     const std::string file = (fs::path(render.out_dir) / (controller + "_" + event + ".png")).string();
     sim::WritePng(file, renderer->Render(world.data(), config.render.camera));
     log.key_frames.emplace_back(event, file);
+    for (const auto& camera : config.render.also) {
+      const std::string more = (fs::path(render.out_dir) / (controller + "_" + event + "_" + camera + ".png")).string();
+      sim::WritePng(more, renderer->Render(world.data(), camera));
+      log.key_frames.emplace_back(event + " (" + camera + ")", more);
+    }
   };
 
   const size_t cycles = static_cast<size_t>(std::lround(config.duration / world.control_period()));

@@ -43,7 +43,8 @@ struct OperatorConfig {
 };
 
 struct DoorRenderConfig {
-  std::string camera = "door";
+  std::string camera = "door";        ///< key frames and the video
+  std::vector<std::string> also;      ///< more cameras for the key frames only
   int width = 640, height = 480;
   double fps = 25.0;
 };

@@ -16,7 +16,7 @@
   <include file="teleop.xml"/>
   <worldbody>
     <camera name="door" pos="0.0 -1.9 1.7" xyaxes="0.835 -0.550 0.000 0.212 0.322 0.923" fovy="50"/>
-    <camera name="door_high" pos="0.35 -1.3 2.4" xyaxes="0.740 -0.673 0 0.524 0.577 0.626" fovy="50"/>
+    <camera name="door_far_side" pos="2.3 -1.4 1.9" xyaxes="0.757 0.654 0 -0.436 0.505 0.745" fovy="50"/>
     <camera name="door_top" pos="1.25 -0.05 3.6" xyaxes="0 1 0 -1 0 0" fovy="40"/>
     <body name="door_frame" pos="1.15 0 0">
       <!-- Posts on either side of the 0.85 m opening and a header; the jamb on the latch

@@ -458,9 +458,18 @@ int Reproduce(const std::string& out, const std::string& only, bool reidentify, 
        << (outcome.empty() ? "" : outcome.substr(outcome.find('\n') + 1))
        << (against.empty() ? "" : against.substr(against.find('\n') + 1))
        << "\n![door 4c-DC](door/door_4c-DC.png)\n\n";
-    for (const char* event : {"approach", "handle", "contact", "open"})
-      if (fs::exists(root / "door" / "renders" / (std::string("4c-DC_") + event + ".png")))
-        md << "![" << event << "](door/renders/4c-DC_" << event << ".png) ";
+    // 4c-DC's key frames, event by event, from every camera that rendered them.
+    const fs::path renders = root / "door" / "renders";
+    for (const std::string event : {"approach", "handle", "contact", "open"}) {
+      std::vector<std::string> frames;
+      if (fs::exists(renders))
+        for (const auto& f : fs::directory_iterator(renders)) {
+          const std::string name = f.path().filename().string();
+          if (name.rfind("4c-DC_" + event, 0) == 0 && f.path().extension() == ".png") frames.push_back(name);
+        }
+      std::sort(frames.begin(), frames.end());
+      for (const auto& f : frames) md << "![" << event << "](door/renders/" << f << ") ";
+    }
     md << "\n\n";
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -235,7 +235,6 @@ MappedPlan MapPlanToLeader(const DoorStudyConfig& config, sim::World& world) {
                           std::to_string(q(j)) + " rad, beyond the leader's limits)");
     ForwardKinematics(lm, lws, q);
     plan.leader_targets.push_back(X_wl * LinkPose(lm, lws, ltool).translation());
-    plan.q.push_back(q);
   }
   return plan;
 }
@@ -255,13 +254,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   const Eigen::Isometry3d X_wl = BodyPose(world.model(), world.data(), "leader/" + lm.spec().base_link);
   const int hand_site = mj_name2id(world.model(), mjOBJ_SITE, ("leader/" + config.hand.hand_link).c_str());
   if (hand_site < 0) throw ConfigError(config.file + ": operator.hand_link: the leader has no link '" + config.hand.hand_link + "'");
-  {
-    // The hand acts at the site of the hand link (its frame origin), on the body that carries it.
-    const mjModel* m = world.model();
-    const std::string body = mj_id2name(m, mjOBJ_BODY, m->site_bodyid[hand_site]);
-    const Eigen::Vector3d p_B(m->site_pos[3 * hand_site], m->site_pos[3 * hand_site + 1], m->site_pos[3 * hand_site + 2]);
-    world.SetPointForce(0, "leader", body.substr(std::string("leader/").size()), p_B, Eigen::Vector3d::Zero());
-  }
+  world.SetPointForce(0, "leader", config.hand.hand_link, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   std::vector<BodyPart> parts;
   for (const auto& b : follower.body_names()) parts.push_back(PartOf(b));
   const Eigen::Vector3d hand_start(world.data()->site_xpos + 3 * hand_site);

@@ -119,12 +119,11 @@ struct DoorRenderRequest {
   bool video = true;     ///< also a video, when ffmpeg is available
 };
 
-/// The plan's waypoints mapped to the leader's tool in the world frame, and the follower's
-/// joint positions at each. Throws ConfigError naming the waypoint if the follower cannot reach
-/// it within its joint limits, or the leader cannot take the same joint positions.
+/// The plan's waypoints mapped to the leader's tool in the world frame. Throws ConfigError
+/// naming the waypoint if the follower cannot reach it within its joint limits, or the leader
+/// cannot take the same joint positions.
 struct MappedPlan {
   std::vector<Eigen::Vector3d> leader_targets;
-  std::vector<JointVector> q;
 };
 MappedPlan MapPlanToLeader(const DoorStudyConfig& config, sim::World& world);
 

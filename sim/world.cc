@@ -182,9 +182,19 @@ void World::SetPointForce(int slot, const std::string& arm_name, const std::stri
     throw ConfigError("point force: slot " + std::to_string(slot) + " outside 0..7");
   arm(arm_name);  // throws on an unknown arm
   const std::string name = arm_name + "/" + link;
-  const int body = mj_name2id(model_, mjOBJ_BODY, name.c_str());
-  if (body < 0) throw ConfigError("point force: '" + name + "' is not a body of the scene");
-  point_forces_[slot] = {body, p_L, F_W};
+  int body = mj_name2id(model_, mjOBJ_BODY, name.c_str());
+  Eigen::Vector3d p_B = p_L;
+  if (body < 0) {
+    // A link merged into another body (a fixed tool plate, say) keeps its frame as a site.
+    const int site = mj_name2id(model_, mjOBJ_SITE, name.c_str());
+    if (site < 0) throw ConfigError("point force: '" + name + "' is neither a body nor a link site of the scene");
+    body = model_->site_bodyid[site];
+    mjtNum R[9];
+    mju_quat2Mat(R, model_->site_quat + 4 * site);
+    p_B = Eigen::Map<const Eigen::Vector3d>(model_->site_pos + 3 * site) +
+          Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(R) * p_L;
+  }
+  point_forces_[slot] = {body, p_B, F_W};
 }
 
 int World::SensorAddress(const std::string& name) const {

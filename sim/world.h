@@ -148,8 +148,8 @@ class World {
   mjData* data() noexcept { return data_; }
   const mjData* data() const noexcept { return data_; }
   /// Applies force `F_W` [N, world frame] at point `p_L` [m] of link `link` of arm `arm`
-  /// (following the link as it moves) until cleared; slot 0..7. Throws ConfigError on an
-  /// unknown arm, link or slot.
+  /// (following the link as it moves) until cleared; slot 0..7. A link merged into its parent's
+  /// body is found through its site. Throws ConfigError on an unknown arm, link or slot.
   void SetPointForce(int slot, const std::string& arm, const std::string& link, const Eigen::Vector3d& p_L,
                      const Eigen::Vector3d& F_W);
   void ClearPointForces() noexcept;

@@ -361,9 +361,9 @@ int Sweep(const std::string& file, const std::string& parameter, const std::stri
   return 0;
 }
 
-// The section of a Markdown report from the heading starting with `heading` to the next heading
-// of the same level (empty if there is none).
-// Its relative links are rewritten to stay valid from the folder above the report's.
+// The body of the section of a Markdown report under the heading starting with `heading`, up to
+// the next heading of the same level (empty if there is none). Relative links are rewritten to
+// stay valid from the folder above the report's.
 std::string Section(const std::string& file, const std::string& heading) {
   std::ifstream in(file);
   std::string text((std::istreambuf_iterator<char>(in)), {});
@@ -371,7 +371,8 @@ std::string Section(const std::string& file, const std::string& heading) {
   if (at == std::string::npos) return "";
   const std::string level = heading.substr(0, heading.find(' ') + 1);
   const auto end = text.find("\n" + level, at + heading.size());
-  std::string section = text.substr(at, end == std::string::npos ? std::string::npos : end + 1 - at);
+  const auto body = text.find('\n', at) + 1;
+  std::string section = text.substr(body, end == std::string::npos ? std::string::npos : end + 1 - body);
   const std::string prefix = fs::path(file).parent_path().filename().string() + "/";
   for (auto link = section.find("]("); link != std::string::npos; link = section.find("](", link + 2))
     if (section.compare(link + 2, 4, "http") != 0 && section[link + 2] != '/') section.insert(link + 2, prefix);
@@ -431,32 +432,32 @@ int Reproduce(const std::string& out, const std::string& only, bool reidentify, 
      << (own ? "identified in this run (`identify/params/`)" : "the shipped `models/ident/`") << ".\n\n";
   const std::string ident = (root / "identify" / "report.md").string();
   if (fs::exists(ident)) {
-    std::string t1 = Section(ident, "## Table I");
+    const std::string t1 = Section(ident, "## Table I");
     md << "## Identification (Table I)\n\n**Paper:** validation NRMSE per joint 2.3-5.7 % on five trajectories, "
           "viscous friction only.\n\n"
-       << (t1.empty() ? "" : t1.substr(t1.find('\n') + 1)) << "\nWhere the sim differs: `docs/identification.md` (J1's "
+       << t1 << "\nWhere the sim differs: `docs/identification.md` (J1's "
           "dry friction, which a viscous-only model cannot fit; the Coulomb-aware fit brings it down).\n\n";
   }
   const std::string eval = (root / "evaluate" / "report.md").string();
   if (fs::exists(eval)) {
-    std::string t3 = Section(eval, "## Table III");
-    std::string claims = Section(eval, "## The paper's findings");
+    const std::string t3 = Section(eval, "## Table III");
+    const std::string claims = Section(eval, "## The paper's findings");
     md << "## External-torque estimation (Table III)\n\n**Paper:** estimation NRMSE mostly 1-13 %.\n\n"
-       << (t3.empty() ? "" : t3.substr(t3.find('\n') + 1))
+       << t3
        << "\n## Transparency\n\n**Paper:** 4c-DC best in free-motion tracking, leader impedance and Z11; force "
           "feedback doubles Z11; Cf = 0.5 passive, Cf = 1 unstable.\n\n"
-       << (claims.empty() ? "" : claims.substr(claims.find('\n') + 1))
+       << claims
        << "\n![tracking](evaluate/free_motion_cf0.3_tracking_nrmse.png)\n![impedance](evaluate/free_motion_cf0.3_leader_impedance.png)\n"
           "![z11](evaluate/hard_contact_z11.png)\n\n";
   }
   const std::string door = (root / "door" / "report.md").string();
   if (fs::exists(door)) {
-    std::string outcome = Section(door, "## Task outcome");
-    std::string against = Section(door, "## Against the paper");
+    const std::string outcome = Section(door, "## Task outcome");
+    const std::string against = Section(door, "## Against the paper");
     md << "## Door opening\n\n**Paper:** the operator opens a door through the follower, with contact at the end "
           "effector and along the links; 4c-DC tracks position and force best in both phases.\n\n"
-       << (outcome.empty() ? "" : outcome.substr(outcome.find('\n') + 1))
-       << (against.empty() ? "" : against.substr(against.find('\n') + 1))
+       << outcome
+       << against
        << "\n![door 4c-DC](door/door_4c-DC.png)\n\n";
     // 4c-DC's key frames, event by event, from every camera that rendered them.
     const fs::path renders = root / "door" / "renders";

@@ -3,7 +3,9 @@
 
 #include "scenarios/config.h"
 #include "scenarios/door_study.h"
+#include "scenarios/scenario_fields.h"
 #include "sim/door.h"
+#include "tests/support/alloc_guard.h"
 #include "tests/support/error_message.h"
 #include "tests/support/scenario_files.h"
 
@@ -59,6 +61,46 @@ TEST(Door, LatchHoldsUntilTheHandleIsTurned) {
   run(6.0, 0.0, 0.0);
   EXPECT_LE(door.angle(), door.config().play + 3e-3);
   EXPECT_TRUE(door.latched());
+}
+
+// The 500 Hz loop of a door run, with the follower pressing on the door: latch, hand force,
+// both controller sides, physics with contacts accumulated per body. No heap allocation.
+TEST(Door, CycleWithContactAllocatesNothing) {
+  if (!testing::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  const DoorStudyConfig c = LoadDoorStudy(ScenarioFile("door.yaml"));
+  sim::SceneConfig scene = LoadScene(ModelPath(c.scene));
+  for (auto& arm : scene.arms) arm.q_initial = c.settings.start;
+  sim::World world(scene);
+  sim::Door door(world, c.door);
+  Bilateral system(world, MakeBilateralConfig(c.settings, "4c-DC"));
+  world.SetPointForce(0, "leader", "wam_tool", Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  // The operator's spring-damper hand pulls the leader's tool 0.25 m towards the door over 2 s,
+  // as RunDoorTrial does; the follower's tool meets the latched door on the way.
+  const int site = mj_name2id(world.model(), mjOBJ_SITE, "leader/wam_tool");
+  ASSERT_GE(site, 0);
+  const Eigen::Vector3d start(world.data()->site_xpos + 3 * site);
+  mjtNum vel[6];
+  auto cycle = [&] {
+    const Eigen::Vector3d target = start + std::min(1.0, world.time() / 2.0) * Eigen::Vector3d(0.25, 0.0, 0.0);
+    const Eigen::Vector3d x(world.data()->site_xpos + 3 * site);
+    mj_objectVelocity(world.model(), world.data(), mjOBJ_SITE, site, vel, 0);
+    world.UpdatePointForce(0, c.hand.stiffness * (target - x) - c.hand.damping * Eigen::Vector3d(vel[3], vel[4], vel[5]));
+    door.Update();
+    return system.Cycle();
+  };
+  for (int k = 0; k < 1500; ++k) ASSERT_NE(cycle(), Status::kFault) << DescribeFault(system, world.time());
+  double touching = 0;
+  long allocations = 0;
+  {
+    testing::NoAllocScope guard;
+    for (int k = 0; k < 500; ++k) {
+      EXPECT_EQ(cycle(), Status::kOk) << DescribeFault(system, world.time());
+      for (double f : world.arm("follower").BodyContactForce()) touching += f;
+    }
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(touching, 500.0);  // on average more than 1 N of contact on the follower
 }
 
 // One run of the default plan under 4c-DC (no rendering).

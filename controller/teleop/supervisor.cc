@@ -37,6 +37,8 @@ const char* ToString(Fault f) noexcept {
       return "velocity limit";
     case Fault::kLinkLost:
       return "link lost";
+    case Fault::kArmFault:
+      return "arm fault";
   }
   return "unknown";
 }
@@ -60,6 +62,8 @@ Status SafetySupervisor::CheckState(const ArmState& s) noexcept {
     Trip(Fault::kNonFiniteInput);
     return Status::kFault;
   }
+  // An arm that holds (its backend faulted, e.g. an unstable simulation) runs no controller.
+  if (s.status == Status::kFault) Trip(Fault::kArmFault);
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(s.q(i)) || !std::isfinite(s.dq(i)) || !std::isfinite(s.tau_cmd(i))) {
       Trip(Fault::kNonFiniteInput, i);

@@ -17,7 +17,8 @@ struct SupervisorConfig {
   void Validate(int dof) const;
 };
 
-enum class Fault : std::uint8_t { kNone, kNonFiniteInput, kNonFiniteOutput, kPositionLimit, kVelocityLimit, kLinkLost };
+/// kArmFault: the backend reports the arm faulted or holding (ArmState::status).
+enum class Fault : std::uint8_t { kNone, kNonFiniteInput, kNonFiniteOutput, kPositionLimit, kVelocityLimit, kLinkLost, kArmFault };
 
 /// Name of a fault for reports. Real-time safe (returns a literal).
 const char* ToString(Fault f) noexcept;
@@ -25,8 +26,8 @@ const char* ToString(Fault f) noexcept;
 class SafetySupervisor {
  public:
   SafetySupervisor(const SupervisorConfig& config, int dof);
-  /// Checks the measured state; returns kFault (latched) if it is not finite or outside the
-  /// guards. Real-time safe.
+  /// Checks the measured state; returns kFault (latched) if the backend reports a fault, or the
+  /// state is not finite or outside the guards. Real-time safe.
   Status CheckState(const ArmState& state) noexcept;
   /// Checks and saturates the torque in place; kFault (latched) if not finite, kLimit if
   /// saturated. While faulted the torque is zeroed. Real-time safe.

@@ -168,6 +168,11 @@ TEST(Supervisor, FaultsOnNanAndLimitsAndSaturates) {
   st.q(0) = std::nan("");
   EXPECT_EQ(s.CheckState(st), Status::kFault);
   EXPECT_EQ(s.fault(), Fault::kNonFiniteInput);
+  s.Reset();
+  st.q(0) = 0.0;
+  st.status = Status::kFault;  // the backend holds the arm
+  EXPECT_EQ(s.CheckState(st), Status::kFault);
+  EXPECT_EQ(s.fault(), Fault::kArmFault);
   c.torque_limit(1) = -1;
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { c.Validate(2); }), HasSubstr("torque_limit[1]"));
 }

@@ -138,8 +138,14 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
   out->t = own.t;
   out->q = own.q;
   out->dq = own.dq;
+  // A faulted side's estimator has stopped: it sends no acceleration and no force, so the other
+  // side does not keep applying a stale one.
   out->ddq = estimator_.ddq();
   out->tau_ext = estimator_.tau_ext();
+  if (status == Status::kFault) {
+    out->ddq.setZero(n);
+    out->tau_ext.setZero(n);
+  }
   return status;
 }
 

@@ -11,6 +11,11 @@
 namespace s4c::sim {
 namespace {
 
+// MuJoCo's default warning handler prints and appends to MUJOCO_LOG.TXT on the first warning of
+// each kind, from inside mj_step: I/O on the control path. Warnings are still counted in
+// mjData::warning (World::warning_count(), and Step's instability check).
+void CountOnlyWarning(const char*) {}
+
 double Quantize(double x, double step) noexcept {
   return step > 0 ? step * std::nearbyint(x / step) : x;
 }
@@ -46,6 +51,7 @@ void SceneConfig::Validate() const {
 
 World::World(const SceneConfig& config) : config_(config) {
   config_.Validate();
+  mju_user_warning = CountOnlyWarning;
   substeps_ = static_cast<int>(std::lround(config_.control_period / config_.timestep));
 
   auto vfs = std::make_unique<mjVFS>();

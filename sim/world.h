@@ -166,7 +166,8 @@ class World {
   /// Index of the scene's sensor `name` into mjData::sensordata; throws ConfigError listing
   /// the sensors if there is none.
   int SensorAddress(const std::string& name) const;
-  /// Total count of MuJoCo warnings so far (instability, contact buffer full, ...).
+  /// Total count of MuJoCo warnings so far (instability, contact buffer full, ...). A World
+  /// keeps MuJoCo from printing them inside the step (no I/O on the control path).
   int warning_count() const noexcept;
   /// The generated MJCF fragment of each arm, by include name (for inspection and debugging).
   const std::vector<std::pair<std::string, std::string>>& generated_mjcf() const noexcept {

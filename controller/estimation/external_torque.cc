@@ -87,6 +87,9 @@ Status ExternalTorqueEstimator::Update(const JointVector& q, const JointVector& 
     integral_ += T_ * (tau_cmd + coriolis_ - bias_ + r_);
     r_ = config_.observer_gain * (M_ * dq - p0_ - integral_);
     raw_ = -r_;
+    // The model torque at alpha ddq_hat from the same pieces (inverse dynamics is M ddq + bias),
+    // so that a feed-forward at the arm's own state needs no third dynamics pass.
+    model_tau_ = bias_ + M_ * (config_.acceleration_scale * ddq_);
   }
   tau_ext_ = filter_output_ ? output_.Step(raw_) : raw_;
   return tau_ext_.allFinite() ? Status::kOk : Status::kNotFinite;

@@ -64,11 +64,9 @@ class ExternalTorqueEstimator {
   const JointVector& tau_ext() const noexcept { return tau_ext_; }
   /// The acceleration estimate of this cycle (unscaled) [rad/s^2].
   const JointVector& ddq() const noexcept { return ddq_; }
-  /// The model torque Y_b(q, dq, alpha ddq_hat) pi_b of this cycle, if this is the
-  /// inverse-dynamics estimator (null for the momentum observer).
-  const JointVector* model_torque() const noexcept {
-    return config_.kind == EstimatorKind::kInverseDynamics ? &model_tau_ : nullptr;
-  }
+  /// The model torque Y_b(q, dq, alpha ddq_hat) pi_b of this cycle (the momentum observer
+  /// forms it as M(q) alpha ddq_hat + bias(q, dq)). Never null.
+  const JointVector& model_torque() const noexcept { return model_tau_; }
 
  private:
   const RobotModel& model_;

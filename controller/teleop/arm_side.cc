@@ -106,8 +106,8 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
     }
     Status s;
     const bool at_other = config_.feedforward_at == FeedForwardAt::kOtherArm;
-    if (linked_ && DynamicsCompensated(a) && !at_other && estimator_.model_torque()) {
-      base_ = *estimator_.model_torque();  // ff at the own state is the estimator's model torque
+    if (linked_ && DynamicsCompensated(a) && !at_other) {
+      base_ = estimator_.model_torque();  // ff at the own state is the estimator's model torque
       s = Status::kOk;
     } else if (linked_ && DynamicsCompensated(a)) {
       const JointVector& q = at_other ? other_.q : own.q;

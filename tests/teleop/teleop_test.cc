@@ -77,6 +77,34 @@ TEST(ExternalTorque, MomentumObserverAgreesWithoutAcceleration) {
   ExpectEstimateMatchesForce(EstimatorKind::kMomentumObserver, "wam_link3", Eigen::Vector3d(-0.045, 0.3, 0));
 }
 
+// The momentum observer forms the model torque from its own M(q) and bias, for a feed-forward at
+// the arm's own state; it must equal the inverse dynamics at (q, dq, alpha ddq_hat).
+TEST(ExternalTorque, MomentumObserverModelTorqueIsTheInverseDynamics) {
+  sim::World world(Scene(false));
+  const RobotModel& model = world.arm("follower").model();
+  DynamicParameters params = DynamicParameters::Nominal(model);
+  params.coulomb = JointVector::Constant(4, 0.7);
+  params.armature = JointVector::Constant(4, 0.1);
+  EstimatorConfig id_config, mo_config;
+  mo_config.kind = EstimatorKind::kMomentumObserver;
+  ExternalTorqueEstimator id(model, params, id_config, 0.002), mo(model, params, mo_config, 0.002);
+  DynamicsWorkspace ws(model);
+  JointVector q(4), dq(4), tau(4), expected(4);
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.002 * k;
+    for (int j = 0; j < 4; ++j) {
+      q(j) = 0.4 * std::sin(2.0 * t + j) + (j == 3 ? 1.5 : 0.0);
+      dq(j) = 0.8 * std::cos(2.0 * t + j);
+      tau(j) = 3.0 * std::sin(t + j);
+    }
+    ASSERT_EQ(id.Update(q, dq, tau), Status::kOk);
+    ASSERT_EQ(mo.Update(q, dq, tau), Status::kOk);
+  }
+  ASSERT_EQ(InverseDynamics(model, params, ws, q, dq, JointVector(id_config.acceleration_scale * mo.ddq()), &expected), Status::kOk);
+  EXPECT_LT((mo.model_torque() - expected).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((mo.model_torque() - id.model_torque()).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 TEST(ExternalTorque, BadConfigurationIsRefused) {
   EstimatorConfig c;
   c.acceleration_scale = 1.5;
@@ -238,6 +266,25 @@ TEST(Bilateral, FullCycleOfEveryArchitectureAllocatesNothing) {
     testing::NoAllocScope guard;
     for (int c = 0; c < 200; ++c) system.Cycle();
     EXPECT_EQ(guard.allocations(), 0) << name;
+  }
+}
+
+// The other estimator and the feed-forward at the arm's own state take other branches.
+TEST(Bilateral, MomentumObserverAndOwnStateFeedForwardAllocateNothing) {
+  if (!testing::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  for (const EstimatorKind kind : {EstimatorKind::kInverseDynamics, EstimatorKind::kMomentumObserver}) {
+    sim::World world(Scene(false));
+    scenarios::BilateralConfig config;
+    config.architecture = Architecture::k4cDC;
+    for (ArmSideConfig* side : {&config.leader, &config.follower}) {
+      side->estimator.kind = kind;
+      side->feedforward_at = FeedForwardAt::kOwnArm;
+    }
+    scenarios::Bilateral system(world, config);
+    for (int c = 0; c < 20; ++c) system.Cycle();
+    testing::NoAllocScope guard;
+    for (int c = 0; c < 200; ++c) system.Cycle();
+    EXPECT_EQ(guard.allocations(), 0) << static_cast<int>(kind);
   }
 }
 

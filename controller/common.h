@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -53,10 +55,16 @@ class ConfigError : public Error {
   using Error::Error;
 };
 
-/// True if every entry of v is finite. Real-time safe.
-template <typename Derived>
-inline bool AllFinite(const Eigen::MatrixBase<Derived>& v) noexcept {
-  return v.allFinite();
+/// Clamps each entry of `v` to [-limit, limit] (same sizes); kLimit if any was clamped, else
+/// kOk. Real-time safe.
+inline Status Saturate(JointVector* v, const JointVector& limit) noexcept {
+  Status s = Status::kOk;
+  for (int i = 0; i < v->size(); ++i)
+    if (std::fabs((*v)(i)) > limit(i)) {
+      (*v)(i) = std::copysign(limit(i), (*v)(i));
+      s = Status::kLimit;
+    }
+  return s;
 }
 
 }  // namespace s4c

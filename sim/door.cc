@@ -53,9 +53,9 @@ double Door::angle() const noexcept { return world_.data()->qpos[hinge_qpos_]; }
 double Door::handle_angle() const noexcept { return world_.data()->qpos[handle_qpos_]; }
 
 void Door::Update() noexcept {
-  const bool pressed = handle_angle() >= config_.release_angle;
-  if (latched_ && pressed) latched_ = false;
-  else if (!latched_ && !pressed && handle_angle() < 0.5 * config_.release_angle && angle() <= config_.play)
+  const double handle = handle_angle();
+  if (latched_ && handle >= config_.release_angle) latched_ = false;
+  else if (!latched_ && handle < 0.5 * config_.release_angle && angle() <= config_.play)
     latched_ = true;
   world_.mutable_model()->jnt_range[2 * hinge_ + 1] = latched_ ? config_.play : open_limit_;
 }

@@ -364,15 +364,9 @@ Status SimArm::Write(const JointVector& tau) noexcept {
     Hold();
     return Status::kNotFinite;
   }
-  Status s = Status::kOk;
-  for (int k = 0; k < dof_; ++k) {
-    double t = tau(k);
-    if (std::fabs(t) > tau_limit_(k)) {
-      t = std::copysign(tau_limit_(k), t);
-      s = Status::kLimit;
-    }
-    tau_cmd_(k) = Quantize(t, plant_.torque_resolution(k));
-  }
+  tau_cmd_ = tau;
+  const Status s = Saturate(&tau_cmd_, tau_limit_);
+  for (int k = 0; k < dof_; ++k) tau_cmd_(k) = Quantize(tau_cmd_(k), plant_.torque_resolution(k));
   return s;
 }
 

@@ -49,17 +49,18 @@ ExternalTorqueEstimator::ExternalTorqueEstimator(const RobotModel& model, const 
   M_prev_.setZero(n, n);
 }
 
-void ExternalTorqueEstimator::Reset(const JointVector& q, const JointVector& dq) noexcept {
+Status ExternalTorqueEstimator::Reset(const JointVector& q, const JointVector& dq) noexcept {
   acceleration_.Reset(dq);
   ddq_.setZero(model_.dof());
   tau_ext_.setZero(model_.dof());
   output_.Reset(tau_ext_);
-  MassMatrix(model_, params_, ws_, q, &M_);
+  const Status s = MassMatrix(model_, params_, ws_, q, &M_);
   M_prev_ = M_;
   p0_ = M_ * dq;
   integral_.setZero(model_.dof());
   r_.setZero(model_.dof());
-  primed_ = true;
+  primed_ = s == Status::kOk;
+  return s;
 }
 
 Status ExternalTorqueEstimator::Update(const JointVector& q, const JointVector& dq,
@@ -67,7 +68,10 @@ Status ExternalTorqueEstimator::Update(const JointVector& q, const JointVector& 
   const int n = model_.dof();
   if (q.size() != n || dq.size() != n || tau_cmd.size() != n) return Status::kBadSize;
   if (!q.allFinite() || !dq.allFinite() || !tau_cmd.allFinite()) return Status::kNotFinite;
-  if (!primed_) Reset(q, dq);
+  if (!primed_) {
+    const Status s = Reset(q, dq);
+    if (s != Status::kOk) return s;
+  }
   ddq_ = acceleration_.Step(dq);
   Status s;
   if (config_.kind == EstimatorKind::kInverseDynamics) {

@@ -58,7 +58,8 @@ class ExternalTorqueEstimator {
   ExternalTorqueEstimator(const RobotModel& model, const DynamicParameters& params,
                           const EstimatorConfig& config, double period);
   /// Restarts at state (q, dq), at rest. Real-time safe.
-  void Reset(const JointVector& q, const JointVector& dq) noexcept;
+  /// Returns the mass matrix's status (not kOk: the observer's initial momentum is not set).
+  Status Reset(const JointVector& q, const JointVector& dq) noexcept;
   /// One cycle from the measured state and the torque commanded last cycle. Real-time safe.
   Status Update(const JointVector& q, const JointVector& dq, const JointVector& tau_cmd) noexcept;
   const JointVector& tau_ext() const noexcept { return tau_ext_; }

@@ -89,15 +89,7 @@ Status SafetySupervisor::CheckTorque(JointVector* tau) noexcept {
     tau->setZero();
     return Status::kFault;
   }
-  Status s = Status::kOk;
-  for (int i = 0; i < n; ++i) {
-    const double lim = config_.torque_limit(i);
-    if (std::fabs((*tau)(i)) > lim) {
-      (*tau)(i) = std::copysign(lim, (*tau)(i));
-      s = Status::kLimit;
-    }
-  }
-  return s;
+  return Saturate(tau, config_.torque_limit);
 }
 
 }  // namespace s4c

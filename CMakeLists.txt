@@ -1,16 +1,17 @@
 cmake_minimum_required(VERSION 3.22)
 project(s4c VERSION 0.1.0 LANGUAGES CXX)
 
-# Sensorless four-channel bilateral teleoperation testbed. Libraries, one per folder:
-#   s4c::controller  (Eigen, urdfdom; no MuJoCo, no I/O in the real-time step)
+# Sensorless four-channel bilateral teleoperation testbed. Libraries:
+#   s4c::core, s4c::urdf, s4c::ident, s4c::io   (controller/: see controller/CMakeLists.txt)
 #   s4c::sim         (MuJoCo scene, simulated arms, lockstep world, OSMesa renderer)
 #   s4c::hw          (hardware side; the libbarrett backend behind S4C_WITH_LIBBARRETT)
-#   s4c::scenarios   (YAML configuration, scenario runners, the s4c command line)
+#   s4c::scenarios   (scenario runners, scoring, reports, the s4c command line)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -43,6 +44,15 @@ find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Public headers are included as <s4c/controller/...>, <s4c/sim/...>, <s4c/scenarios/...>. The
+# build tree gets an include root with those names (links to the source folders); the install
+# tree has the same layout under include/.
+set(S4C_BUILD_INCLUDE_DIR ${CMAKE_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${S4C_BUILD_INCLUDE_DIR}/s4c)
+foreach(part controller sim scenarios hw)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${part} ${S4C_BUILD_INCLUDE_DIR}/s4c/${part} SYMBOLIC)
+endforeach()
 
 # Where the model files live, so that built programs find them from any working directory.
 set(S4C_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")

@@ -10,7 +10,7 @@
 // A backend that faults (or is told to) holds the arm safely: zero torque plus damping in the
 // sim, gravity hold on the hardware.
 
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 namespace s4c {
 

@@ -1,4 +1,4 @@
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 namespace s4c {
 

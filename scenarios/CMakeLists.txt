@@ -2,20 +2,23 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(s4c_scenarios
   config.cc
-  yaml_fields.cc
   hold_run.cc
   identification.cc
   identification_report.cc
   parameter_file.cc
   bilateral.cc
-  experiments.cc
+  experiment_config.cc
+  trial.cc
+  scoring.cc
   evaluation.cc
-  door_study.cc
+  door_config.cc
+  door_trial.cc
+  door_scoring.cc
   door_report.cc
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios
-  PUBLIC s4c::sim s4c::controller
+  PUBLIC s4c::sim s4c::io s4c::ident s4c::urdf
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json s4c_warnings)
 target_compile_definitions(s4c_scenarios PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}")
 

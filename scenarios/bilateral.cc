@@ -1,6 +1,6 @@
-#include "scenarios/bilateral.h"
+#include <s4c/scenarios/bilateral.h>
 
-#include "scenarios/config.h"
+#include <s4c/scenarios/config.h>
 
 #include <filesystem>
 

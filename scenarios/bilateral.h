@@ -3,9 +3,9 @@
 // of a World, joined by an in-process link, stepped in lockstep. Each side loads its own model
 // (from its URDF) and its identified parameters (models/ident/<arm>.yaml), as on the hardware.
 
-#include "controller/teleop/arm_side.h"
-#include "scenarios/parameter_file.h"
-#include "sim/world.h"
+#include <s4c/controller/teleop/arm_side.h>
+#include <s4c/scenarios/parameter_file.h>
+#include <s4c/sim/world.h>
 
 #include <memory>
 

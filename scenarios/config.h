@@ -3,10 +3,8 @@
 // scene files. Configure time only; every error names the file, the line, the field, and the
 // expected versus found value.
 
-#include "controller/ident/excitation.h"
-#include "controller/model/robot_model.h"
-#include "sim/plant.h"
-#include "sim/world.h"
+#include <s4c/controller/io/arm_file.h>
+#include <s4c/sim/world.h>
 
 #include <optional>
 #include <string>
@@ -14,20 +12,6 @@
 
 namespace s4c::scenarios {
 
-/// An arm file (models/wam/leader.yaml): which URDF, which chain, where home is.
-struct ArmFile {
-  std::string path;       ///< the arm file itself
-  std::string urdf_path;  ///< resolved relative to the arm file
-  ChainSpec chain;
-  JointVector home;       ///< [rad], one per controlled joint
-  /// Where identification trajectories may go (optional section `excitation`).
-  std::optional<ExcitationLimits> excitation;
-};
-
-/// Reads an arm file. Throws ConfigError.
-ArmFile LoadArmFile(const std::string& path);
-/// Reads the plant of `arm` from a plant file; `dof` is the arm's number of controlled joints.
-sim::ArmPlant LoadPlant(const std::string& path, const std::string& arm, int dof);
 /// Reads a scene file (models/scenes/teleop.yaml) with its arms and plant; every arm starts
 /// at its home pose. Throws ConfigError / ModelError.
 sim::SceneConfig LoadScene(const std::string& path);

@@ -1,8 +1,8 @@
 // The door study over every controller: logs, metrics.json, report.md, figures.
 
-#include "scenarios/config.h"
-#include "scenarios/door_study.h"
-#include "sim/video_writer.h"
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/door_study.h>
+#include <s4c/sim/video_writer.h>
 
 #include <nlohmann/json.hpp>
 

@@ -14,8 +14,8 @@
 // Scoring uses the sim's truth: contacts per link (upper arm, forearm, end effector), the exact
 // contact torques on the follower, the hand's force on the leader.
 
-#include "scenarios/experiments.h"
-#include "sim/door.h"
+#include <s4c/scenarios/experiments.h>
+#include <s4c/sim/door.h>
 
 #include <functional>
 #include <string>

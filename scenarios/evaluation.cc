@@ -1,6 +1,6 @@
-#include "scenarios/evaluation.h"
+#include <s4c/scenarios/evaluation.h>
 
-#include "scenarios/config.h"
+#include <s4c/scenarios/config.h>
 
 #include <nlohmann/json.hpp>
 

@@ -3,7 +3,7 @@
 // (Welch's t-test against 4c-DC), and written as one results folder: per-trial CSV logs,
 // metrics.json, report.md (metric tables, the paper's Table III), bar charts.
 
-#include "scenarios/experiments.h"
+#include <s4c/scenarios/experiments.h>
 
 #include <functional>
 #include <string>

@@ -10,7 +10,7 @@
 //  - estimation error NRMSE(tau_ext_hat, tau_ext_true) per arm.
 // Scenario files (scenarios/*.yaml) hold the settings; LoadExperiment reads them.
 
-#include "scenarios/bilateral.h"
+#include <s4c/scenarios/bilateral.h>
 
 #include <functional>
 #include <string>

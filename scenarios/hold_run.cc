@@ -1,4 +1,4 @@
-#include "scenarios/hold_run.h"
+#include <s4c/scenarios/hold_run.h>
 
 #include <chrono>
 #include <cmath>

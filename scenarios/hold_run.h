@@ -3,9 +3,9 @@
 // JointHoldController (PID of the paper's Table II plus gravity compensation from the nominal
 // URDF model). Used by `s4c run`, its test and the lockstep benchmark.
 
-#include "controller/teleop/joint_hold.h"
-#include "sim/recorder.h"
-#include "sim/world.h"
+#include <s4c/controller/teleop/joint_hold.h>
+#include <s4c/sim/recorder.h>
+#include <s4c/sim/world.h>
 
 #include <functional>
 #include <memory>

@@ -1,8 +1,8 @@
-#include "scenarios/identification.h"
+#include <s4c/scenarios/identification.h>
 
-#include "controller/ident/signal.h"
-#include "controller/teleop/joint_hold.h"
-#include "scenarios/config.h"
+#include <s4c/controller/ident/signal.h>
+#include <s4c/controller/teleop/joint_hold.h>
+#include <s4c/scenarios/config.h>
 
 #include <Eigen/Cholesky>
 
@@ -155,7 +155,7 @@ JointVector TorqueNrmse(const Eigen::MatrixXd& W_b, const Eigen::VectorXd& tau, 
   return nrmse;
 }
 
-Eigen::VectorXd PlantStandardParameters(const Regressor& regressor, const sim::ArmPlant& plant) {
+Eigen::VectorXd PlantStandardParameters(const Regressor& regressor, const ArmPlant& plant) {
   DynamicParameters p = DynamicParameters::Nominal(regressor.model());
   p.viscous = plant.viscous;
   p.coulomb = plant.coulomb;
@@ -214,7 +214,7 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
   sim::ArmSetup& setup = scene.arms[index];
   if (config.ideal_plant) {
     const JointVector viscous = setup.plant.viscous;
-    setup.plant = sim::ArmPlant::Ideal(static_cast<int>(viscous.size()));
+    setup.plant = ArmPlant::Ideal(static_cast<int>(viscous.size()));
     setup.plant.viscous = viscous;
   }
   const RobotModel model = RobotModel::FromUrdfFile(setup.urdf_path, setup.chain);

@@ -5,9 +5,9 @@
 // process offline (central differences, zero-phase Butterworth, trimming), estimate (OLS and
 // the physically feasible estimate) and validate on random trajectories (NRMSE per joint).
 
-#include "controller/ident/estimation.h"
-#include "controller/ident/excitation.h"
-#include "sim/world.h"
+#include <s4c/controller/ident/estimation.h>
+#include <s4c/controller/ident/excitation.h>
+#include <s4c/sim/world.h>
 
 #include <functional>
 #include <string>
@@ -103,7 +103,7 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
 
 /// The standard parameters of the simulated plant's arm that identification should find:
 /// the URDF's rigid body plus the plant's friction and armature (as far as the options carry them).
-Eigen::VectorXd PlantStandardParameters(const Regressor& regressor, const sim::ArmPlant& plant);
+Eigen::VectorXd PlantStandardParameters(const Regressor& regressor, const ArmPlant& plant);
 
 /// Fraction of `poses` random configurations (within the joint limits) where M(q) is not
 /// positive definite for `params`.

@@ -1,6 +1,6 @@
-#include "scenarios/identification_report.h"
+#include <s4c/scenarios/identification_report.h>
 
-#include "scenarios/config.h"
+#include <s4c/scenarios/config.h>
 
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,7 @@
 // The report of `s4c identify`: report.md (the paper's Table I, excitation, estimates,
 // feasibility checks), a validation CSV and a measured-versus-predicted plot per arm.
 
-#include "scenarios/identification.h"
+#include <s4c/scenarios/identification.h>
 
 #include <string>
 #include <vector>

@@ -2,7 +2,7 @@
 // Scenario-file pieces shared by the experiment files (free motion, hard contact) and the door
 // study: the controller settings and the bilateral configuration made from them.
 
-#include "scenarios/experiments.h"
+#include <s4c/scenarios/experiments.h>
 
 #include <yaml-cpp/yaml.h>
 

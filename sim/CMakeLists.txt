@@ -1,5 +1,4 @@
 add_library(s4c_sim
-  plant.cc
   mjcf_from_urdf.cc
   world.cc
   door.cc
@@ -9,6 +8,6 @@ add_library(s4c_sim
 )
 add_library(s4c::sim ALIAS s4c_sim)
 target_link_libraries(s4c_sim
-  PUBLIC s4c::controller s4c_mujoco
+  PUBLIC s4c::core s4c::urdf s4c_mujoco
   PRIVATE ${urdfdom_LIBRARIES} PkgConfig::OSMESA PNG::PNG ${CMAKE_DL_LIBS} s4c_warnings)
 target_include_directories(s4c_sim PRIVATE ${urdfdom_INCLUDE_DIRS})

@@ -1,4 +1,4 @@
-#include "sim/door.h"
+#include <s4c/sim/door.h>
 
 #include <cstdio>
 

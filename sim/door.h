@@ -7,7 +7,7 @@
 // release angle and catches again once the door is back within the play and the handle is
 // released.
 
-#include "sim/world.h"
+#include <s4c/sim/world.h>
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "sim/mjcf_from_urdf.h"
+#include <s4c/sim/mjcf_from_urdf.h>
 
 #include <urdf_model/model.h>
 

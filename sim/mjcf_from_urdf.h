@@ -11,8 +11,8 @@
 // geoms (hidden by default) with contype 2, conaffinity 1, so an arm collides with the
 // environment (contype 1, conaffinity 2) but not with itself or the other arm.
 
-#include "controller/model/robot_model.h"
-#include "sim/plant.h"
+#include <s4c/controller/model/robot_model.h>
+#include <s4c/controller/plant.h>
 
 #include <Eigen/Core>
 

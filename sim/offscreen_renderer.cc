@@ -1,4 +1,4 @@
-#include "sim/offscreen_renderer.h"
+#include <s4c/sim/offscreen_renderer.h>
 
 #include <GL/osmesa.h>
 #include <dlfcn.h>
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 namespace s4c::sim {
 namespace {

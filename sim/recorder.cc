@@ -1,6 +1,6 @@
-#include "sim/recorder.h"
+#include <s4c/sim/recorder.h>
 
-#include "sim/world.h"
+#include <s4c/sim/world.h>
 
 #include <cstdio>
 #include <memory>

@@ -2,7 +2,7 @@
 // Fixed-size per-cycle records of one arm, preallocated before the run and written out after
 // it, so that recording costs no allocation and no I/O in the loop.
 
-#include "controller/backend.h"
+#include <s4c/controller/backend.h>
 
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
-#include "sim/video_writer.h"
+#include <s4c/sim/video_writer.h>
 
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 #include <csignal>
 #include <cstdlib>

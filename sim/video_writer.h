@@ -2,7 +2,7 @@
 // H.264 MP4 from rendered frames, piped into ffmpeg (no temporary files). ffmpeg is optional:
 // Available() says whether it is on the PATH, and callers fall back to PNG key frames.
 
-#include "sim/offscreen_renderer.h"
+#include <s4c/sim/offscreen_renderer.h>
 
 #include <cstdio>
 #include <string>

@@ -1,6 +1,6 @@
-#include "sim/world.h"
+#include <s4c/sim/world.h>
 
-#include "sim/mjcf_from_urdf.h"
+#include <s4c/sim/mjcf_from_urdf.h>
 
 #include <algorithm>
 #include <cmath>

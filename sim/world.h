@@ -10,11 +10,11 @@
 // friction from the plant). The true state and the true external (contact) torques are kept
 // for scoring; the controller-facing interface never shows them.
 
-#include "controller/backend.h"
-#include "controller/estimation/filters.h"
-#include "controller/model/robot_model.h"
-#include "sim/mjcf_from_urdf.h"
-#include "sim/plant.h"
+#include <s4c/controller/backend.h>
+#include <s4c/controller/estimation/filters.h>
+#include <s4c/controller/model/robot_model.h>
+#include <s4c/sim/mjcf_from_urdf.h>
+#include <s4c/controller/plant.h>
 
 #include <mujoco/mujoco.h>
 

@@ -7,7 +7,7 @@ add_library(s4c_test_support STATIC support/kdl_chain.cc support/random_urdf.cc)
 target_include_directories(s4c_test_support PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS}
                            ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(s4c_test_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
-                      Eigen3::Eigen s4c::controller)
+                      Eigen3::Eigen s4c::urdf)
 
 # Every *_test.cc below this folder is one test program.
 file(GLOB_RECURSE S4C_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)

@@ -1,4 +1,4 @@
-#include "controller/estimation/external_torque.h"
+#include <s4c/controller/estimation/external_torque.h>
 
 #include <cmath>
 #include <string>

@@ -10,8 +10,8 @@
 //
 // Real-time safe after construction: no allocation, noexcept, outputs checked finite.
 
-#include "controller/estimation/filters.h"
-#include "controller/model/dynamics.h"
+#include <s4c/controller/estimation/filters.h>
+#include <s4c/controller/model/dynamics.h>
 
 namespace s4c {
 

@@ -1,4 +1,4 @@
-#include "controller/estimation/filters.h"
+#include <s4c/controller/estimation/filters.h>
 
 #include <cmath>
 #include <string>

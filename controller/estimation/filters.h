@@ -1,7 +1,7 @@
 #pragma once
 // Online filters with libbarrett's discretization, per joint. Real-time safe.
 
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 namespace s4c {
 

@@ -1,4 +1,4 @@
-#include "controller/ident/base_parameters.h"
+#include <s4c/controller/ident/base_parameters.h>
 
 #include <Eigen/QR>
 

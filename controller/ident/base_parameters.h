@@ -6,7 +6,7 @@
 // Standard columns that are identically zero (parameters with no effect) are dropped first.
 // Configure time only.
 
-#include "controller/ident/regressor.h"
+#include <s4c/controller/ident/regressor.h>
 
 #include <Eigen/Core>
 

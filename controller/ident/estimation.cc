@@ -1,4 +1,4 @@
-#include "controller/ident/estimation.h"
+#include <s4c/controller/ident/estimation.h>
 
 #include <nlopt.hpp>
 

@@ -17,7 +17,7 @@
 // const, so each evaluation costs a 26 x 26 product regardless of the data length. A small
 // pull towards a prior (the URDF's parameters) fixes the directions the data cannot see.
 
-#include "controller/ident/base_parameters.h"
+#include <s4c/controller/ident/base_parameters.h>
 
 #include <Eigen/Core>
 

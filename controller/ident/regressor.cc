@@ -1,6 +1,6 @@
-#include "controller/ident/regressor.h"
+#include <s4c/controller/ident/regressor.h>
 
-#include "controller/model/skew.h"
+#include <s4c/controller/model/skew.h>
 
 #include <cmath>
 #include <sstream>

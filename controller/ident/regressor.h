@@ -11,7 +11,7 @@
 // Y is computed by a Newton-Euler recursion linear in the parameters: body j's wrench about
 // its origin is A_j(w, dw, a) pi_j, carried to joint i <= j by the force transforms.
 
-#include "controller/model/dynamics.h"
+#include <s4c/controller/model/dynamics.h>
 
 #include <Eigen/Core>
 

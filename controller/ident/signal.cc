@@ -1,6 +1,6 @@
-#include "controller/ident/signal.h"
+#include <s4c/controller/ident/signal.h>
 
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 #include <Eigen/Dense>
 

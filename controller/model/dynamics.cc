@@ -1,4 +1,4 @@
-#include "controller/model/dynamics.h"
+#include <s4c/controller/model/dynamics.h>
 
 #include <cmath>
 

@@ -5,8 +5,8 @@
 // Status::kBadSize if an input has the wrong size and Status::kNotFinite if an input or the
 // result is not finite (outputs are then unspecified). Frames: W is the model's base link.
 
-#include "controller/common.h"
-#include "controller/model/robot_model.h"
+#include <s4c/controller/common.h>
+#include <s4c/controller/model/robot_model.h>
 
 #include <array>
 

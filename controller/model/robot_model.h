@@ -12,7 +12,7 @@
 // Building a model allocates and may throw ModelError; the real-time functions in
 // controller/model/dynamics.h use it read-only.
 
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 #include <Eigen/Geometry>
 

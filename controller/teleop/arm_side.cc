@@ -1,4 +1,4 @@
-#include "controller/teleop/arm_side.h"
+#include <s4c/controller/teleop/arm_side.h>
 
 #include <cmath>
 

@@ -22,10 +22,10 @@
 // A side that has heard nothing for `link_timeout` unlinks and holds its position with
 // gravity compensation plus the PID, as the paper's system.
 
-#include "controller/estimation/external_torque.h"
-#include "controller/teleop/joint_pid.h"
-#include "controller/teleop/link.h"
-#include "controller/teleop/supervisor.h"
+#include <s4c/controller/estimation/external_torque.h>
+#include <s4c/controller/teleop/joint_pid.h>
+#include <s4c/controller/teleop/link.h>
+#include <s4c/controller/teleop/supervisor.h>
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "controller/teleop/joint_hold.h"
+#include <s4c/controller/teleop/joint_hold.h>
 
 #include <string>
 

@@ -3,9 +3,9 @@
 // compensation from the nominal model,
 //   tau = g_hat(q) + PID(q_ref - q).
 
-#include "controller/backend.h"
-#include "controller/model/dynamics.h"
-#include "controller/teleop/joint_pid.h"
+#include <s4c/controller/backend.h>
+#include <s4c/controller/model/dynamics.h>
+#include <s4c/controller/teleop/joint_pid.h>
 
 namespace s4c {
 

@@ -1,4 +1,4 @@
-#include "controller/teleop/joint_pid.h"
+#include <s4c/controller/teleop/joint_pid.h>
 
 #include <cmath>
 #include <limits>

@@ -5,7 +5,7 @@
 //   u_k = kp e_k + I_k + kd (e_k - e_{k-1}) / T,  saturated to +-output_limit.
 // On the first step after Reset, e_{k-1} = e_k (no derivative kick, no integration).
 
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 namespace s4c {
 

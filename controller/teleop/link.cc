@@ -1,4 +1,4 @@
-#include "controller/teleop/link.h"
+#include <s4c/controller/teleop/link.h>
 
 #include <string>
 

@@ -5,7 +5,7 @@
 // (hardware, over UDP). The in-process link models a network: a fixed delay, seeded jitter and
 // seeded loss, with a fixed-capacity queue (no allocation after construction).
 
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 #include <array>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "controller/teleop/supervisor.h"
+#include <s4c/controller/teleop/supervisor.h>
 
 #include <cmath>
 #include <string>

@@ -4,7 +4,7 @@
 // nothing and its backend holds the arm safely (sim: zero torque plus damping; hw: gravity
 // hold) until Reset.
 
-#include "controller/backend.h"
+#include <s4c/controller/backend.h>
 
 namespace s4c {
 

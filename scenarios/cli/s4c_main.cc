@@ -1,14 +1,14 @@
 // s4c: the command line of the testbed. `s4c --help` lists the commands; each has --help.
 
-#include "controller/model/dynamics.h"
-#include "scenarios/config.h"
-#include "scenarios/hold_run.h"
-#include "scenarios/door_study.h"
-#include "scenarios/evaluation.h"
-#include "scenarios/identification_report.h"
-#include "scenarios/parameter_file.h"
-#include "sim/mjcf_from_urdf.h"
-#include "sim/offscreen_renderer.h"
+#include <s4c/controller/model/dynamics.h>
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/hold_run.h>
+#include <s4c/scenarios/door_study.h>
+#include <s4c/scenarios/evaluation.h>
+#include <s4c/scenarios/identification_report.h>
+#include <s4c/scenarios/parameter_file.h>
+#include <s4c/sim/mjcf_from_urdf.h>
+#include <s4c/sim/offscreen_renderer.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -217,7 +217,7 @@ int ModelMjcf(const ModelArgs& args, const std::string& prefix) {
   std::string urdf_path;
   const RobotModel model = args.Load(&urdf_path);
   auto urdf = ParseUrdfFile(urdf_path);
-  const sim::ArmMjcf out = sim::ArmMjcfFromUrdf(*urdf, model, sim::ArmPlant::Ideal(model.dof()), prefix);
+  const sim::ArmMjcf out = sim::ArmMjcfFromUrdf(*urdf, model, ArmPlant::Ideal(model.dof()), prefix);
   for (const auto& w : out.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::cout << out.xml;
   return 0;

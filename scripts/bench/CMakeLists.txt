@@ -5,7 +5,7 @@ target_link_libraries(bench_lockstep PRIVATE s4c::scenarios benchmark::benchmark
 
 find_package(orocos_kdl REQUIRED)
 add_executable(bench_dynamics bench_dynamics.cc ${PROJECT_SOURCE_DIR}/tests/support/kdl_chain.cc)
-target_include_directories(bench_dynamics PRIVATE ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
+target_include_directories(bench_dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(bench_dynamics PRIVATE s4c::scenarios benchmark::benchmark ${orocos_kdl_LIBRARIES}
                       ${urdfdom_LIBRARIES} s4c_warnings)
 

@@ -6,10 +6,10 @@
 //
 // usage: bench_bilateral_cycle [architecture] [cycles]
 
-#include "controller/teleop/arm_side.h"
-#include "scenarios/bilateral.h"
-#include "scenarios/config.h"
-#include "scenarios/parameter_file.h"
+#include <s4c/controller/teleop/arm_side.h>
+#include <s4c/scenarios/bilateral.h>
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/parameter_file.h>
 
 #include <algorithm>
 #include <chrono>

@@ -2,8 +2,8 @@
 // rendering (issue 5 target: under 2 s wall), and one 4c-DC run with key frames. Counters give
 // the simulated seconds per wall second.
 
-#include "scenarios/config.h"
-#include "scenarios/door_study.h"
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/door_study.h>
 
 #include <benchmark/benchmark.h>
 

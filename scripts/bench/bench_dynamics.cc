@@ -4,9 +4,9 @@
 // all seven joints free (KDL cannot lock joints, so this is the like-for-like comparison), plus
 // ours on the follower as the controller uses it (wrist locked, 4 DOF).
 
-#include "controller/model/dynamics.h"
-#include "scenarios/config.h"
-#include "sim/mjcf_from_urdf.h"
+#include <s4c/controller/model/dynamics.h>
+#include <s4c/scenarios/config.h>
+#include <s4c/sim/mjcf_from_urdf.h>
 #include "tests/support/kdl_chain.h"
 #include "tests/support/mujoco_strings.h"
 
@@ -31,18 +31,18 @@ struct Arm {
 };
 
 Arm Leader() {
-  const auto file = s4c::scenarios::LoadArmFile(s4c::scenarios::ModelPath("wam/leader.yaml"));
+  const auto file = s4c::LoadArmFile(s4c::scenarios::ModelPath("wam/leader.yaml"));
   // KDL's chain must end at the haptic wrist to carry its mass (the tool plate is massless).
   return {s4c::ParseUrdfFile(file.urdf_path), file.chain, "haptic_wrist"};
 }
 
 Arm Follower7() {
-  const auto file = s4c::scenarios::LoadArmFile(s4c::scenarios::ModelPath("wam/follower.yaml"));
+  const auto file = s4c::LoadArmFile(s4c::scenarios::ModelPath("wam/follower.yaml"));
   return {s4c::ParseUrdfFile(file.urdf_path), {"wam_base", "wam_tool", {}, {}, {0, 0, -9.81}}, "wam_tool"};
 }
 
 Arm Follower4() {
-  const auto file = s4c::scenarios::LoadArmFile(s4c::scenarios::ModelPath("wam/follower.yaml"));
+  const auto file = s4c::LoadArmFile(s4c::scenarios::ModelPath("wam/follower.yaml"));
   return {s4c::ParseUrdfFile(file.urdf_path), file.chain, "wam_tool"};
 }
 
@@ -103,7 +103,7 @@ void Kdl(benchmark::State& state, Arm (*make)()) {
 void MujocoInverse(benchmark::State& state, Arm (*make)()) {
   const Arm arm = make();
   const RobotModel model = RobotModel::FromUrdf(*arm.urdf, arm.spec, "bench");
-  const std::string xml = s4c::sim::ArmMjcfFromUrdf(*arm.urdf, model, s4c::sim::ArmPlant::Ideal(model.dof()), "").xml;
+  const std::string xml = s4c::sim::ArmMjcfFromUrdf(*arm.urdf, model, s4c::ArmPlant::Ideal(model.dof()), "").xml;
   const std::string scene =
       "<mujoco><compiler angle=\"radian\" inertiafromgeom=\"false\"/><option><flag contact=\"disable\"/></option>"
       "<worldbody><include file=\"arm.xml\"/></worldbody></mujoco>";

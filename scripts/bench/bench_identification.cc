@@ -2,9 +2,9 @@
 // 26 base parameters), the feasible estimate, the excitation optimization, and the 500 Hz
 // evaluation of Y_b pi_b (RNEA on the equivalent standard parameters) against our RNEA.
 
-#include "controller/ident/estimation.h"
-#include "controller/ident/excitation.h"
-#include "scenarios/config.h"
+#include <s4c/controller/ident/estimation.h>
+#include <s4c/controller/ident/excitation.h>
+#include <s4c/scenarios/config.h>
 
 #include <benchmark/benchmark.h>
 
@@ -16,7 +16,7 @@ using namespace s4c;
 
 struct Setup {
   Setup()
-      : arm(scenarios::LoadArmFile(scenarios::ModelPath("wam/leader.yaml"))),
+      : arm(LoadArmFile(scenarios::ModelPath("wam/leader.yaml"))),
         model(RobotModel::FromUrdfFile(arm.urdf_path, arm.chain)),
         regressor(model, {}),
         base(ComputeBaseParameters(regressor)) {
@@ -38,7 +38,7 @@ struct Setup {
       for (int j = 0; j < 4; ++j) tau(s * 4 + j) = t(j) + noise(rng);
     }
   }
-  scenarios::ArmFile arm;
+  ArmFile arm;
   RobotModel model;
   Regressor regressor;
   BaseParameters base;

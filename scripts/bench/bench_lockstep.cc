@@ -4,8 +4,8 @@
 // simulate the same, nearly still, arms. Argument: physics substeps per 2 ms control period.
 // Counter sim_per_wall = simulated seconds per wall second (real-time factor).
 
-#include "scenarios/config.h"
-#include "scenarios/hold_run.h"
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/hold_run.h>
 
 #include <benchmark/benchmark.h>
 

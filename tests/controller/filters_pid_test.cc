@@ -2,8 +2,8 @@
 // difference equations (closed forms of the recursions, the exact frequency response of the
 // discretized filter, and its continuous-time asymptotes), not against recorded outputs.
 
-#include "controller/estimation/filters.h"
-#include "controller/teleop/joint_pid.h"
+#include <s4c/controller/estimation/filters.h>
+#include <s4c/controller/teleop/joint_pid.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

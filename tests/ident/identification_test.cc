@@ -1,8 +1,8 @@
 // The identification experiment end to end on the simulated plant, and its parts.
 
-#include "controller/ident/signal.h"
-#include "scenarios/config.h"
-#include "scenarios/parameter_file.h"
+#include <s4c/controller/ident/signal.h>
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/parameter_file.h>
 #include "tests/support/error_message.h"
 
 #include <gmock/gmock.h>

@@ -1,7 +1,7 @@
 // The regressor against RNEA, and the base parameters of the WAMs.
 
-#include "controller/ident/base_parameters.h"
-#include "scenarios/config.h"
+#include <s4c/controller/ident/base_parameters.h>
+#include <s4c/scenarios/config.h>
 #include "tests/support/random_urdf.h"
 
 #include <gtest/gtest.h>
@@ -14,7 +14,7 @@ namespace {
 std::string ModelFile(const std::string& rel) { return std::string(S4C_MODELS_DIR) + "/" + rel; }
 
 RobotModel Arm(const char* file) {
-  const scenarios::ArmFile arm = scenarios::LoadArmFile(ModelFile(file));
+  const ArmFile arm = LoadArmFile(ModelFile(file));
   return RobotModel::FromUrdfFile(arm.urdf_path, arm.chain);
 }
 

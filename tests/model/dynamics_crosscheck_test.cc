@@ -3,9 +3,9 @@
 // on the MJCF the simulator generates; plus Jacobian against finite differences of FK and the
 // mass matrix against RNEA columns. On both WAMs and on random serial URDFs.
 
-#include "controller/model/dynamics.h"
-#include "scenarios/config.h"
-#include "sim/mjcf_from_urdf.h"
+#include <s4c/controller/model/dynamics.h>
+#include <s4c/scenarios/config.h>
+#include <s4c/sim/mjcf_from_urdf.h>
 #include "tests/support/kdl_chain.h"
 #include "tests/support/mujoco_strings.h"
 #include "tests/support/random_urdf.h"
@@ -79,7 +79,7 @@ TEST(RneaVersusKdl, FollowerAllSevenJoints) {
 }
 
 TEST(RneaVersusKdl, FollowerWithLockedWrist) {
-  const scenarios::ArmFile arm = scenarios::LoadArmFile(ModelFile("wam/follower.yaml"));
+  const ArmFile arm = LoadArmFile(ModelFile("wam/follower.yaml"));
   auto urdf = ParseUrdfFile(arm.urdf_path);
   ChainSpec spec = arm.chain;
   spec.locked_joints = {{"wam_j5", 0.3}, {"wam_j6", -0.7}, {"wam_j7", 1.1}};
@@ -91,7 +91,7 @@ TEST(RneaVersusKdl, FollowerWithLockedWrist) {
 }
 
 TEST(RneaVersusKdl, LeaderWithHapticWrist) {
-  const scenarios::ArmFile arm = scenarios::LoadArmFile(ModelFile("wam/leader.yaml"));
+  const ArmFile arm = LoadArmFile(ModelFile("wam/leader.yaml"));
   auto urdf = ParseUrdfFile(arm.urdf_path);
   const RobotModel model = RobotModel::FromUrdf(*urdf, arm.chain, arm.urdf_path);
   // The wrist hangs off link 4 beside the (massless) tool plate, so KDL's chain ends at the
@@ -120,7 +120,7 @@ TEST(RneaVersusKdl, RandomSerialUrdfs) {
 class MujocoArm {
  public:
   MujocoArm(const urdf::ModelInterface& urdf, const RobotModel& model) {
-    const std::string arm = sim::ArmMjcfFromUrdf(urdf, model, sim::ArmPlant::Ideal(model.dof()), "").xml;
+    const std::string arm = sim::ArmMjcfFromUrdf(urdf, model, ArmPlant::Ideal(model.dof()), "").xml;
     const std::string scene =
         "<mujoco><compiler angle=\"radian\" inertiafromgeom=\"false\"/>"
         "<option gravity=\"0 0 -9.81\"><flag contact=\"disable\" limit=\"disable\"/></option>"
@@ -180,7 +180,7 @@ void ExpectRneaMatchesMujoco(const urdf::ModelInterface& urdf, const RobotModel&
 TEST(RneaVersusMujoco, BothWams) {
   std::mt19937 rng(5);
   for (const char* file : {"wam/leader.yaml", "wam/follower.yaml"}) {
-    const scenarios::ArmFile arm = scenarios::LoadArmFile(ModelFile(file));
+    const ArmFile arm = LoadArmFile(ModelFile(file));
     auto urdf = ParseUrdfFile(arm.urdf_path);
     // The root link (the mount) is the MuJoCo world origin; the model's base sits 0.346 m
     // above it without rotation, so gravity is the same vector in both.
@@ -211,7 +211,7 @@ TEST(RneaVersusMujoco, RandomSerialUrdfs) {
 std::vector<RobotModel> TestModels(std::mt19937& rng) {
   std::vector<RobotModel> models;
   for (const char* file : {"wam/leader.yaml", "wam/follower.yaml"}) {
-    const scenarios::ArmFile arm = scenarios::LoadArmFile(ModelFile(file));
+    const ArmFile arm = LoadArmFile(ModelFile(file));
     models.push_back(RobotModel::FromUrdfFile(arm.urdf_path, arm.chain));
   }
   for (int i = 0; i < 20; ++i) {
@@ -333,7 +333,7 @@ double J2HoldingTorqueStraight(const RobotModel& model) {
 
 TEST(SanityAgainstTheRealArms, J2HoldingTorqueWithTheArmHorizontal) {
   const auto load = [](const char* file) {
-    const scenarios::ArmFile arm = scenarios::LoadArmFile(ModelFile(file));
+    const ArmFile arm = LoadArmFile(ModelFile(file));
     return RobotModel::FromUrdfFile(arm.urdf_path, arm.chain);
   };
   const RobotModel leader = load("wam/leader.yaml"), follower = load("wam/follower.yaml");

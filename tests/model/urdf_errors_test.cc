@@ -8,7 +8,7 @@
 // refuses first, s4c's check behind it is exercised by mutating the parsed urdfdom model and
 // calling FromUrdf directly.
 
-#include "controller/model/robot_model.h"
+#include <s4c/controller/model/robot_model.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // The s4c command line, run as a user would run it.
 
-#include "controller/model/dynamics.h"
-#include "scenarios/config.h"
+#include <s4c/controller/model/dynamics.h>
+#include <s4c/scenarios/config.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -75,7 +75,7 @@ TEST(Cli, ModelIdMatchesTheLibraryAndReadsBareUrdfs) {
                        " --ddq " + ddq + " --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  const scenarios::ArmFile arm = scenarios::LoadArmFile(ModelFile("wam/leader.yaml"));
+  const ArmFile arm = LoadArmFile(ModelFile("wam/leader.yaml"));
   const RobotModel model = RobotModel::FromUrdfFile(arm.urdf_path, arm.chain);
   DynamicsWorkspace ws(model);
   JointVector tau;

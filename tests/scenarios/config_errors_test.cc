@@ -3,8 +3,8 @@
 // every bad file is refused with a ConfigError naming the file and the field. Bad files are
 // written to a fresh temporary folder, each a one-line change from a file that loads.
 
-#include "controller/model/robot_model.h"
-#include "scenarios/config.h"
+#include <s4c/controller/model/robot_model.h>
+#include <s4c/scenarios/config.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -105,7 +105,7 @@ TEST(ShippedConfig, FollowerLocksTheWrist) {
 
 TEST(ShippedConfig, LeaderPlantArmature) {
   // Reflected rotor inertias J1-J4 from docs/wam.md.
-  const sim::ArmPlant plant = LoadPlant(ModelFile("scenes/teleop_plant.yaml"), "leader", 4);
+  const ArmPlant plant = LoadPlant(ModelFile("scenes/teleop_plant.yaml"), "leader", 4);
   ASSERT_EQ(plant.armature.size(), 4);
   EXPECT_DOUBLE_EQ(plant.armature(0), 0.205);
   EXPECT_DOUBLE_EQ(plant.armature(1), 0.189);
@@ -190,7 +190,7 @@ std::string PlantError(const std::string& yaml, std::string* path) {
 
 TEST(PlantFileErrors, TemplateLoads) {
   ScratchDir dir;
-  const sim::ArmPlant plant = LoadPlant(dir.Write("plant.yaml", Yaml(PlantLines())), "leader", 4);
+  const ArmPlant plant = LoadPlant(dir.Write("plant.yaml", Yaml(PlantLines())), "leader", 4);
   EXPECT_DOUBLE_EQ(plant.viscous(1), 2.64);
   EXPECT_DOUBLE_EQ(plant.stiction(0), 3.725);
 }

@@ -5,8 +5,8 @@
 // Free motion runs at Cf = 0.3, where the simulated four-channel controllers are stable
 // (free_motion_cf0.3.yaml says why), hard contact at the paper's Cf = 0.5.
 
-#include "scenarios/evaluation.h"
-#include "scenarios/experiments.h"
+#include <s4c/scenarios/evaluation.h>
+#include <s4c/scenarios/experiments.h>
 #include "tests/support/scenario_files.h"
 
 #include <gtest/gtest.h>

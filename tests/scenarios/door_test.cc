@@ -1,10 +1,10 @@
 // The door case study: the latch, the operator plan, contact on the forearm in the follower's
 // sensorless estimate, and the messages for bad input.
 
-#include "scenarios/config.h"
-#include "scenarios/door_study.h"
-#include "scenarios/scenario_fields.h"
-#include "sim/door.h"
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/door_study.h>
+#include <s4c/scenarios/scenario_fields.h>
+#include <s4c/sim/door.h>
 #include "tests/support/alloc_guard.h"
 #include "tests/support/error_message.h"
 #include "tests/support/scenario_files.h"

@@ -1,8 +1,8 @@
 // The transparency experiments: metric helpers, scenario files, and the hard-contact findings
 // that must hold (4c-DC transmits the operator's torque; force feedback doubles Z11).
 
-#include "scenarios/config.h"
-#include "scenarios/experiments.h"
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/experiments.h>
 #include "tests/support/error_message.h"
 #include "tests/support/scenario_files.h"
 
@@ -146,7 +146,7 @@ TEST_F(HardContact, ForceFeedbackDoublesTheTransmittableImpedance) {
 }  // namespace
 }  // namespace s4c::scenarios
 
-#include "scenarios/evaluation.h"
+#include <s4c/scenarios/evaluation.h>
 
 namespace s4c::scenarios {
 namespace {

@@ -1,10 +1,10 @@
 // The lockstep world and the simulated arms behind the backend seam.
 
-#include "scenarios/config.h"
-#include "scenarios/hold_run.h"
-#include "sim/offscreen_renderer.h"
-#include "sim/video_writer.h"
-#include "sim/world.h"
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/hold_run.h>
+#include <s4c/sim/offscreen_renderer.h>
+#include <s4c/sim/video_writer.h>
+#include <s4c/sim/world.h>
 #include "tests/support/alloc_guard.h"
 
 #include <gtest/gtest.h>

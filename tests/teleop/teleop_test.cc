@@ -1,8 +1,8 @@
 // External-torque estimation, the link, the supervisor and the bilateral arm sides.
 
-#include "scenarios/bilateral.h"
-#include "scenarios/config.h"
-#include "scenarios/hold_run.h"
+#include <s4c/scenarios/bilateral.h>
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/hold_run.h>
 #include "tests/support/alloc_guard.h"
 #include "tests/support/error_message.h"
 
@@ -19,7 +19,7 @@ std::string ModelFile(const std::string& rel) { return std::string(S4C_MODELS_DI
 sim::SceneConfig Scene(bool ideal) {
   sim::SceneConfig s = scenarios::LoadScene(ModelFile("scenes/teleop.yaml"));
   if (ideal)
-    for (auto& a : s.arms) a.plant = sim::ArmPlant::Ideal(4);
+    for (auto& a : s.arms) a.plant = ArmPlant::Ideal(4);
   return s;
 }
 

@@ -3,11 +3,11 @@
 // friction, reflected rotor inertia, encoder and torque quantization, saturation and noise.
 // Loaded from the plant file next to the scene (scenarios/ parses it), never from the URDF.
 
-#include "controller/common.h"
+#include <s4c/controller/common.h>
 
 #include <string>
 
-namespace s4c::sim {
+namespace s4c {
 
 /// Per-joint plant parameters of one arm; every vector has one entry per controlled joint.
 ///
@@ -36,4 +36,4 @@ struct ArmPlant {
   void Validate(int dof, const std::string& where) const;
 };
 
-}  // namespace s4c::sim
+}  // namespace s4c

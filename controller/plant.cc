@@ -1,8 +1,8 @@
-#include "sim/plant.h"
+#include <s4c/controller/plant.h>
 
 #include <cmath>
 
-namespace s4c::sim {
+namespace s4c {
 
 ArmPlant ArmPlant::Ideal(int dof) {
   ArmPlant p;
@@ -47,4 +47,4 @@ void ArmPlant::Validate(int dof, const std::string& where) const {
                       std::to_string(velocity_cutoff));
 }
 
-}  // namespace s4c::sim
+}  // namespace s4c

@@ -16,6 +16,11 @@ add_library(s4c_core
   teleop/link.cc
   teleop/supervisor.cc
   teleop/arm_side.cc
+  teleop/registry.cc
+  run/link.cc
+  run/log.cc
+  run/run_loop.cc
+  run/fake_arm.cc
   ident/regressor.cc
   ident/base_parameters.cc
   ident/fourier_trajectory.cc

@@ -1,19 +1,23 @@
 #pragma once
-// The bilateral system in the sim: the leader and follower ArmSides on the two simulated arms
-// of a World, joined by an in-process link, stepped in lockstep. Each side loads its own model
-// (from its URDF) and its identified parameters (models/ident/<arm>.yaml), as on the hardware.
+// The bilateral system in the sim: the leader and follower sides of a registered controller
+// (controller/teleop/registry.h) on the two simulated arms of a World, joined by an in-process
+// link, driven by the run loop on the lockstep clock. Each side loads its own model (from its
+// URDF) and its identified parameters (models/ident/<arm>.yaml), as on the hardware.
 
+#include <s4c/controller/io/parameter_file.h>
+#include <s4c/controller/run/run_loop.h>
 #include <s4c/controller/teleop/arm_side.h>
-#include <s4c/scenarios/parameter_file.h>
+#include <s4c/sim/lockstep_clock.h>
 #include <s4c/sim/world.h>
 
 #include <memory>
+#include <string>
 
 namespace s4c::scenarios {
 
 struct BilateralConfig {
-  Architecture architecture = Architecture::k4cDC;
-  ArmSideConfig leader, follower;      ///< role and architecture are set from the fields above
+  std::string controller = "4c-DC";    ///< a registered controller name (the six architectures, or one's own)
+  ArmSideConfig leader, follower;      ///< role and architecture are set from the controller's name
   LinkConfig link;
   Estimate estimate = Estimate::kFeasible;
   std::string parameters_dir;          ///< default: models/ident
@@ -28,32 +32,27 @@ struct BilateralConfig {
 class Bilateral {
  public:
   /// The world must hold arms called "leader" and "follower". Throws ConfigError if a
-  /// parameter file is missing or belongs to another robot.
+  /// parameter file is missing or belongs to another robot, or the controller is unknown.
   Bilateral(sim::World& world, BilateralConfig config);
-  /// One 2 ms cycle: read both arms, update both sides with the latest messages, write the
-  /// torques (a faulted side's arm holds), send the messages, step the world. Real-time safe.
-  Status Cycle() noexcept;
-  const ArmSide& leader() const noexcept { return *sides_[0]; }
-  const ArmSide& follower() const noexcept { return *sides_[1]; }
-  const ArmState& state(int side) const noexcept { return states_[side]; }
-  const JointVector& torque(int side) const noexcept { return torques_[side]; }
-  std::uint64_t cycle() const noexcept { return cycle_; }
+  /// One 2 ms cycle of the run loop (read both arms, update both sides with the latest
+  /// messages, write the torques, send the messages, step the world). Real-time safe.
+  Status Cycle(LoopHooks* hooks = nullptr) noexcept { return loop_->Cycle(hooks); }
+  const Controller& leader() const noexcept { return *sides_[0]; }
+  const Controller& follower() const noexcept { return *sides_[1]; }
+  /// Side 0 (leader) or 1 (follower).
+  const Controller& side(int i) const noexcept { return *sides_[i]; }
+  RunLoop& loop() noexcept { return *loop_; }
+  const RunLoop& loop() const noexcept { return *loop_; }
+  const RobotModel& model(int side) const noexcept { return *models_[side]; }
 
  private:
-  sim::World& world_;
-  sim::SimArm* arms_[2];
+  std::unique_ptr<sim::LockstepClock> clock_;
   std::unique_ptr<RobotModel> models_[2];
   DynamicParameters params_[2];
-  std::unique_ptr<ArmSide> sides_[2];
-  std::unique_ptr<InProcessChannel> channels_[2];  // [0]: leader -> follower, [1]: follower -> leader
-  ArmState states_[2];
-  JointVector torques_[2];
-  Message out_[2], in_[2];
-  std::uint64_t cycle_ = 0;
+  std::unique_ptr<Controller> sides_[2];
+  std::unique_ptr<InProcessLink> link_;
+  std::unique_ptr<RunLoop> loop_;
 };
-
-/// Which side faulted, why, at which joint: "follower: velocity limit at joint 4, t = 1.44 s".
-std::string DescribeFault(const Bilateral& system, double t);
 
 /// The supervisor limits of an arm from its model: effort limits, joint limits, and velocity
 /// limits of 1.5 x the URDF's (the guard trips only on runaway motion).

@@ -57,7 +57,7 @@ DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& o
     r.metrics.push_back(ScoreDoor(config, log));
     for (const auto& [event, file] : log.key_frames) r.key_frame_files.push_back(fs::relative(file, out).string());
     if (!log.video.empty()) r.key_frame_files.push_back(fs::relative(log.video, out).string());
-    r.simulated_seconds += log.t.empty() ? 0.0 : log.t.back();
+    r.simulated_seconds += log.end_time();
     r.door = log.door;
     ++done;
   }

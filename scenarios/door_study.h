@@ -14,6 +14,7 @@
 // Scoring uses the sim's truth: contacts per link (upper arm, forearm, end effector), the exact
 // contact torques on the follower, the hand's force on the leader.
 
+#include <s4c/controller/run/log.h>
 #include <s4c/scenarios/experiments.h>
 #include <s4c/sim/door.h>
 
@@ -73,24 +74,26 @@ enum class BodyPart { kUpperArm, kForearm, kEndEffector, kOther };
 constexpr int kBodyParts = 4;
 const char* ToString(BodyPart part);
 
-/// One run's signals, one row per 2 ms cycle.
+/// One run: its log (MakeDoorLog's channels, one row per 2 ms cycle), the run loop's fault
+/// bookkeeping, and what it rendered.
 struct DoorLog {
   std::string controller;
-  std::vector<double> t;
-  std::vector<JointVector> q_l, q_f, tau_h_hat, tau_e_hat, tau_h_true, tau_e_true;
-  std::vector<double> door_angle, handle_angle;
-  std::vector<char> latched;
-  std::vector<std::array<double, kBodyParts>> contact;  ///< follower normal force per body part [N]
-  std::vector<Eigen::Vector3d> hand_force, hand_position, hand_target;  ///< on the leader, world [m, N]
-  std::vector<int> phase;        ///< index of the waypoint being approached or held
-  std::vector<double> hand_power; ///< F . v of the hand [W]
+  Log log;
   int faults = 0;
   std::string fault_description;
   std::vector<std::pair<std::string, std::string>> key_frames;  ///< (event, PNG file) written
   std::string video;                                             ///< MP4 written, if any
   std::string door;                                              ///< sim::Door::Describe()
-  void WriteCsv(const std::string& path) const;
+  /// Simulated time of the last row [s] (0 for an empty log).
+  double end_time() const { return log.rows() ? log.Value(log.Index("t"), log.rows() - 1) : 0.0; }
+  void WriteCsv(const std::string& path) const { s4c::WriteCsv(log, path); }
 };
+
+/// The channels of a door log: t, q_l, q_f, tau_h_hat, tau_e_hat, tau_h_true, tau_e_true (as in
+/// a trial log), door_angle, handle_angle, latched (1 while the bolt is out), contact (normal
+/// force on the follower per body part: upper_arm, forearm, end_effector, base), hand_force,
+/// hand_position, hand_target (world frame), phase (waypoint index), hand_power (F . v).
+Log MakeDoorLog(std::size_t rows);
 
 struct DoorMetrics {
   std::string controller;

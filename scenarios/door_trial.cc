@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <exception>
 #include <memory>
 
 namespace s4c::scenarios {
@@ -150,6 +151,175 @@ MappedPlan MapPlanToLeader(const DoorStudyConfig& config, sim::World& world) {
   return plan;
 }
 
+Log MakeDoorLog(std::size_t rows) {
+  Log log;
+  log.AddScalar("t", "s", "time at the start of the cycle");
+  log.AddJoints("q_l", "rad", 4, "leader joint positions (true)");
+  log.AddJoints("q_f", "rad", 4, "follower joint positions (true)");
+  log.AddJoints("tau_h_hat", "N m", 4, "operator torque as the leader estimates it");
+  log.AddJoints("tau_e_hat", "N m", 4, "environment torque as the follower estimates it");
+  log.AddJoints("tau_h_true", "N m", 4, "the hand's force on the leader through J^T");
+  log.AddJoints("tau_e_true", "N m", 4, "environment torque (minus the contact torques on the follower)");
+  log.AddScalar("door_angle", "rad", "door opening angle, 0 = shut");
+  log.AddScalar("handle_angle", "rad", "handle travel, 0 = at rest");
+  log.AddScalar("latched", "1", "1 while the latch bolt is out");
+  log.AddColumns("contact", "N", {"upper_arm", "forearm", "end_effector", "base"},
+                 "normal force of all contacts on each part of the follower");
+  log.AddColumns("hand_force", "N", {"x", "y", "z"}, "the operator's hand force on the leader's tool (world frame)");
+  log.AddColumns("hand_position", "m", {"x", "y", "z"}, "the leader's tool (world frame)");
+  log.AddColumns("hand_target", "m", {"x", "y", "z"}, "where the hand pulls it (world frame)");
+  log.AddScalar("phase", "1", "index of the waypoint being approached or held");
+  log.AddScalar("hand_power", "W", "power of the hand on the leader, F . v");
+  log.Reserve(rows);
+  return log;
+}
+
+namespace {
+
+// The case study around the loop: before each cycle the operator's hand force and the latch;
+// after it, one log row, and the renders of the events and the video (which allocate, so they are
+// the loop's one exception to the real-time rules; an error is kept and rethrown after the cycle).
+class DoorHooks final : public LoopHooks {
+ public:
+  DoorHooks(const DoorStudyConfig& config, sim::World& world, sim::Door& door, const Bilateral& system,
+            const HandPlan& plan, int hand_site, DoorLog& log)
+      : config_(config),
+        world_(world),
+        door_(door),
+        system_(system),
+        plan_(plan),
+        hand_site_(hand_site),
+        log_(log),
+        leader_(world.arm("leader")),
+        follower_(world.arm("follower")),
+        lm_(leader_.model()),
+        ws_(lm_),
+        hand_link_(lm_.LinkIndex(config.hand.hand_link)),
+        X_wl_(BodyPose(world.model(), world.data(), "leader/" + lm_.spec().base_link)) {
+    for (const auto& b : follower_.body_names()) parts_.push_back(PartOf(b));
+    const Log& L = log.log;
+    for (const char* name : {"t", "q_l", "q_f", "tau_h_hat", "tau_e_hat", "tau_h_true", "tau_e_true", "door_angle",
+                             "handle_angle", "latched", "contact", "hand_force", "hand_position", "hand_target", "phase",
+                             "hand_power"})
+      ch_.push_back(L.Index(name));
+  }
+
+  /// Renders key frames and the video into `dir` (empty: none).
+  void EnableRendering(const std::string& dir, bool video) {
+    dir_ = dir;
+    renderer_ = std::make_unique<sim::OffscreenRenderer>(world_.model(), config_.render.width, config_.render.height);
+    renderer_->Render(world_.data(), config_.render.camera);  // fails early on an unknown camera
+    for (const auto& c : config_.render.also) renderer_->Render(world_.data(), c);
+    if (video && sim::VideoWriter::Available()) {
+      log_.video = (fs::path(dir) / (log_.controller + ".mp4")).string();
+      video_ = std::make_unique<sim::VideoWriter>(log_.video, config_.render.width, config_.render.height, config_.render.fps);
+    }
+  }
+
+  void BeforeCycle(const RunLoop&) override {
+    t_ = world_.time();
+    plan_.At(t_, &xd_, &vd_, &phase_);
+    x_ = Eigen::Vector3d(world_.data()->site_xpos + 3 * hand_site_);
+    mjtNum vel6[6];
+    mj_objectVelocity(world_.model(), world_.data(), mjOBJ_SITE, hand_site_, vel6, 0);
+    v_ = Eigen::Vector3d(vel6[3], vel6[4], vel6[5]);
+    F_ = config_.hand.stiffness * (xd_ - x_) + config_.hand.damping * (vd_ - v_);
+    world_.UpdatePointForce(0, F_);
+    door_.Update();
+  }
+
+  void AfterCycle(const RunLoop&) override {
+    Log& L = log_.log;
+    if (!L.NewRow()) return;
+    const JointVector q_l = leader_.TrueQ();
+    L.Set(ch_[0], t_);
+    L.Set(ch_[1], q_l);
+    L.Set(ch_[2], follower_.TrueQ());
+    L.Set(ch_[3], -*system_.leader().external_torque());
+    L.Set(ch_[4], *system_.follower().external_torque());
+    // The hand's torque on the leader's joints: J^T F with F in the leader's base frame.
+    ForwardKinematics(lm_, ws_, q_l);
+    PointJacobian(lm_, ws_, hand_link_, Eigen::Vector3d::Zero(), &J_);
+    L.Set(ch_[5], J_.topRows<3>().transpose() * (X_wl_.linear().transpose() * F_));
+    L.Set(ch_[6], -follower_.TrueContactTorque());
+    L.Set(ch_[7], door_.angle());
+    L.Set(ch_[8], door_.handle_angle());
+    L.Set(ch_[9], door_.latched() ? 1.0 : 0.0);
+    Eigen::Vector4d contact = Eigen::Vector4d::Zero();
+    for (std::size_t b = 0; b < parts_.size(); ++b) contact(static_cast<int>(parts_[b])) += follower_.BodyContactForce()[b];
+    L.Set(ch_[10], contact);
+    L.Set(ch_[11], F_);
+    L.Set(ch_[12], x_);
+    L.Set(ch_[13], xd_);
+    L.Set(ch_[14], static_cast<double>(phase_));
+    L.Set(ch_[15], F_.dot(v_));
+    if (!renderer_ || error_) return;
+    try {
+      if (!approached_ && t_ >= plan_.ArrivalTime(0)) approached_ = true, KeyFrame("approach");
+      if (!unlatched_ && !door_.latched()) unlatched_ = true, KeyFrame("handle");
+      const double body = contact(static_cast<int>(BodyPart::kUpperArm)) + contact(static_cast<int>(BodyPart::kForearm));
+      if (!touched_ && body > config_.contact_threshold) touched_ = true, KeyFrame("contact");
+      if (!opened_ && door_.angle() >= config_.open_angle) opened_ = true, KeyFrame("open");
+      if (video_ && t_ >= next_frame_) {
+        video_->Write(renderer_->Render(world_.data(), config_.render.camera));
+        next_frame_ += 1.0 / config_.render.fps;
+      }
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+  }
+
+  /// After the run: the last key frame, the video closed; rethrows a rendering error.
+  void Finish() {
+    Rethrow();
+    if (renderer_) KeyFrame("end");
+    if (video_) video_->Close();
+  }
+  void Rethrow() const {
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void KeyFrame(const std::string& event) {
+    const std::string file = (fs::path(dir_) / (log_.controller + "_" + event + ".png")).string();
+    sim::WritePng(file, renderer_->Render(world_.data(), config_.render.camera));
+    log_.key_frames.emplace_back(event, file);
+    for (const auto& camera : config_.render.also) {
+      const std::string more = (fs::path(dir_) / (log_.controller + "_" + event + "_" + camera + ".png")).string();
+      sim::WritePng(more, renderer_->Render(world_.data(), camera));
+      log_.key_frames.emplace_back(event + " (" + camera + ")", more);
+    }
+  }
+
+  const DoorStudyConfig& config_;
+  sim::World& world_;
+  sim::Door& door_;
+  const Bilateral& system_;
+  const HandPlan& plan_;
+  int hand_site_;
+  DoorLog& log_;
+  sim::SimArm& leader_;
+  sim::SimArm& follower_;
+  const RobotModel& lm_;
+  DynamicsWorkspace ws_;
+  int hand_link_;
+  Eigen::Isometry3d X_wl_;
+  std::vector<BodyPart> parts_;
+  std::vector<int> ch_;
+  Jacobian J_;
+  double t_ = 0;
+  Eigen::Vector3d xd_ = Eigen::Vector3d::Zero(), vd_ = Eigen::Vector3d::Zero(), x_, v_, F_;
+  int phase_ = 0;
+  std::string dir_;
+  std::unique_ptr<sim::OffscreenRenderer> renderer_;
+  std::unique_ptr<sim::VideoWriter> video_;
+  double next_frame_ = 0;
+  bool approached_ = false, unlatched_ = false, touched_ = false, opened_ = false;
+  std::exception_ptr error_;
+};
+
+}  // namespace
+
 DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controller, const DoorRenderRequest& render) {
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
   scene.seed = config.settings.seed;
@@ -158,130 +328,31 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   sim::Door door(world, config.door);
   Bilateral system(world, MakeBilateralConfig(config.settings, controller));
   const MappedPlan mapped = MapPlanToLeader(config, world);
-  sim::SimArm& leader = world.arm("leader");
-  sim::SimArm& follower = world.arm("follower");
-  const RobotModel& lm = leader.model();
-  const int hand_link = lm.LinkIndex(config.hand.hand_link);
-  const Eigen::Isometry3d X_wl = BodyPose(world.model(), world.data(), "leader/" + lm.spec().base_link);
   const int hand_site = mj_name2id(world.model(), mjOBJ_SITE, ("leader/" + config.hand.hand_link).c_str());
   if (hand_site < 0) throw ConfigError(config.file + ": operator.hand_link: the leader has no link '" + config.hand.hand_link + "'");
   world.SetPointForce(0, "leader", config.hand.hand_link, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-  std::vector<BodyPart> parts;
-  for (const auto& b : follower.body_names()) parts.push_back(PartOf(b));
   const Eigen::Vector3d hand_start(world.data()->site_xpos + 3 * hand_site);
   const HandPlan plan(hand_start, config.hand.waypoints, mapped.leader_targets);
 
-  // Rendering: key frames at the task's events, and a video if ffmpeg is there.
-  std::unique_ptr<sim::OffscreenRenderer> renderer;
-  std::unique_ptr<sim::VideoWriter> video;
   DoorLog log;
   log.controller = controller;
   log.door = door.Describe();
+  const std::size_t cycles = static_cast<std::size_t>(std::lround(config.duration / world.control_period()));
+  log.log = MakeDoorLog(cycles);  // preallocated: the loop allocates only when it renders
+  DoorHooks hooks(config, world, door, system, plan, hand_site, log);
   if (!render.out_dir.empty()) {
     fs::create_directories(render.out_dir);
-    renderer = std::make_unique<sim::OffscreenRenderer>(world.model(), config.render.width, config.render.height);
-    renderer->Render(world.data(), config.render.camera);  // fails early on an unknown camera
-    for (const auto& c : config.render.also) renderer->Render(world.data(), c);
-    if (render.video && sim::VideoWriter::Available()) {
-      log.video = (fs::path(render.out_dir) / (controller + ".mp4")).string();
-      video = std::make_unique<sim::VideoWriter>(log.video, config.render.width, config.render.height, config.render.fps);
-    }
+    hooks.EnableRendering(render.out_dir, render.video);
   }
-  auto key_frame = [&](const std::string& event) {
-    if (!renderer) return;
-    const std::string file = (fs::path(render.out_dir) / (controller + "_" + event + ".png")).string();
-    sim::WritePng(file, renderer->Render(world.data(), config.render.camera));
-    log.key_frames.emplace_back(event, file);
-    for (const auto& camera : config.render.also) {
-      const std::string more = (fs::path(render.out_dir) / (controller + "_" + event + "_" + camera + ".png")).string();
-      sim::WritePng(more, renderer->Render(world.data(), camera));
-      log.key_frames.emplace_back(event + " (" + camera + ")", more);
-    }
-  };
-
-  const size_t cycles = static_cast<size_t>(std::lround(config.duration / world.control_period()));
-  // The log is preallocated, so the loop allocates only when it renders.
-  for (auto* v : {&log.q_l, &log.q_f, &log.tau_h_hat, &log.tau_e_hat, &log.tau_h_true, &log.tau_e_true}) v->reserve(cycles);
-  for (auto* v : {&log.t, &log.door_angle, &log.handle_angle, &log.hand_power}) v->reserve(cycles);
-  for (auto* v : {&log.hand_force, &log.hand_position, &log.hand_target}) v->reserve(cycles);
-  log.latched.reserve(cycles);
-  log.contact.reserve(cycles);
-  log.phase.reserve(cycles);
-  DynamicsWorkspace ws(lm);
-  Jacobian J;
-  double next_frame = 0;
-  bool approached = false, unlatched = false, touched = false, opened = false;
-  mjtNum vel6[6];
-  for (size_t c = 0; c < cycles; ++c) {
-    const double t = world.time();
-    Eigen::Vector3d xd = Eigen::Vector3d::Zero(), vd = Eigen::Vector3d::Zero();
-    int phase = 0;
-    plan.At(t, &xd, &vd, &phase);
-    const Eigen::Vector3d x(world.data()->site_xpos + 3 * hand_site);
-    mj_objectVelocity(world.model(), world.data(), mjOBJ_SITE, hand_site, vel6, 0);
-    const Eigen::Vector3d v(vel6[3], vel6[4], vel6[5]);
-    const Eigen::Vector3d F = config.hand.stiffness * (xd - x) + config.hand.damping * (vd - v);
-    world.UpdatePointForce(0, F);
-    door.Update();
-    if (system.Cycle() == Status::kFault) {
-      if (log.faults == 0) log.fault_description = DescribeFault(system, t);
-      ++log.faults;
-    }
-    log.t.push_back(t);
-    log.q_l.push_back(leader.TrueQ());
-    log.q_f.push_back(follower.TrueQ());
-    log.tau_h_hat.push_back(-system.leader().tau_ext());
-    log.tau_e_hat.push_back(system.follower().tau_ext());
-    // The hand's torque on the leader's joints: J^T F with F in the leader's base frame.
-    ForwardKinematics(lm, ws, leader.TrueQ());
-    PointJacobian(lm, ws, hand_link, Eigen::Vector3d::Zero(), &J);
-    log.tau_h_true.push_back(J.topRows<3>().transpose() * (X_wl.linear().transpose() * F));
-    log.tau_e_true.push_back(-follower.TrueContactTorque());
-    log.door_angle.push_back(door.angle());
-    log.handle_angle.push_back(door.handle_angle());
-    log.latched.push_back(door.latched());
-    std::array<double, kBodyParts> contact{};
-    for (size_t b = 0; b < parts.size(); ++b) contact[static_cast<int>(parts[b])] += follower.BodyContactForce()[b];
-    log.contact.push_back(contact);
-    log.hand_force.push_back(F);
-    log.hand_position.push_back(x);
-    log.hand_target.push_back(xd);
-    log.phase.push_back(phase);
-    log.hand_power.push_back(F.dot(v));
-
-    if (!approached && t >= plan.ArrivalTime(0)) approached = true, key_frame("approach");
-    if (!unlatched && !door.latched()) unlatched = true, key_frame("handle");
-    const double body = contact[static_cast<int>(BodyPart::kUpperArm)] + contact[static_cast<int>(BodyPart::kForearm)];
-    if (!touched && body > config.contact_threshold) touched = true, key_frame("contact");
-    if (!opened && door.angle() >= config.open_angle) opened = true, key_frame("open");
-    if (video && t >= next_frame) {
-      video->Write(renderer->Render(world.data(), config.render.camera));
-      next_frame += 1.0 / config.render.fps;
-    }
+  for (std::size_t c = 0; c < cycles; ++c) {
+    system.Cycle(&hooks);
+    hooks.Rethrow();
   }
-  key_frame("end");
-  if (video) video->Close();
+  hooks.Finish();
+  const RunLoop& loop = system.loop();
+  log.faults = static_cast<int>(loop.faulted_cycles());
+  log.fault_description = loop.DescribeFirstFault();
   return log;
-}
-
-void DoorLog::WriteCsv(const std::string& path) const {
-  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
-  if (!f) throw Error(path + ": cannot write the door log");
-  std::fprintf(f.get(), "t");
-  for (const char* g : {"q_l", "q_f", "tau_h_hat", "tau_e_hat", "tau_h_true", "tau_e_true"})
-    for (int j = 1; j <= 4; ++j) std::fprintf(f.get(), ",%s%d", g, j);
-  std::fprintf(f.get(), ",door_angle,handle_angle,latched,contact_upper_arm,contact_forearm,contact_end_effector,contact_base,"
-                        "hand_fx,hand_fy,hand_fz,hand_x,hand_y,hand_z,target_x,target_y,target_z,phase,hand_power\n");
-  for (size_t k = 0; k < t.size(); ++k) {
-    std::fprintf(f.get(), "%.3f", t[k]);
-    for (const auto* v : {&q_l, &q_f, &tau_h_hat, &tau_e_hat, &tau_h_true, &tau_e_true})
-      for (int j = 0; j < 4; ++j) std::fprintf(f.get(), ",%.6g", (*v)[k](j));
-    std::fprintf(f.get(), ",%.6g,%.6g,%d", door_angle[k], handle_angle[k], latched[k] ? 1 : 0);
-    for (double c : contact[k]) std::fprintf(f.get(), ",%.4g", c);
-    for (const auto* v : {&hand_force, &hand_position, &hand_target})
-      for (int i = 0; i < 3; ++i) std::fprintf(f.get(), ",%.6g", (*v)[k](i));
-    std::fprintf(f.get(), ",%d,%.6g\n", phase[k], hand_power[k]);
-  }
 }
 
 }  // namespace s4c::scenarios

@@ -2,6 +2,8 @@
 
 #include <s4c/scenarios/experiments.h>
 
+#include <s4c/controller/teleop/registry.h>
+
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/controller/io/yaml_fields.h>
@@ -55,13 +57,12 @@ void ExperimentConfig::Validate() const {
 
 void ExperimentConfig::ValidateControllerSettings(const std::string& f) const {
   if (controllers.empty()) throw ConfigError(f + ": controllers: expected at least one");
-  for (const auto& c : controllers) {
-    try {
-      ParseArchitecture(c);
-    } catch (const ConfigError& e) {
-      throw ConfigError(f + ": controllers: " + e.what());
+  for (const auto& c : controllers)
+    if (!IsRegisteredController(c)) {
+      std::string names;
+      for (const auto& n : ControllerNames()) names += (names.empty() ? "" : ", ") + n;
+      throw ConfigError(f + ": controllers: unknown controller '" + c + "' (expected one of " + names + ")");
     }
-  }
   if (!(force_gain >= 0) || force_gain > 1) throw ConfigError(f + ": force_gain: expected 0..1");
   try {
     gains.Validate(4);
@@ -122,7 +123,7 @@ void ReadControllerFields(const YAML::Node& root, const std::function<const std:
 
 BilateralConfig MakeBilateralConfig(const ExperimentConfig& config, const std::string& controller) {
   BilateralConfig bc;
-  bc.architecture = ParseArchitecture(controller);
+  bc.controller = controller;
   for (ArmSideConfig* s : {&bc.leader, &bc.follower}) {
     s->force_gain = config.force_gain;
     s->gains = config.gains;

@@ -10,6 +10,7 @@
 //  - estimation error NRMSE(tau_ext_hat, tau_ext_true) per arm.
 // Scenario files (scenarios/*.yaml) hold the settings; LoadExperiment reads them.
 
+#include <s4c/controller/run/log.h>
 #include <s4c/scenarios/bilateral.h>
 
 #include <functional>
@@ -62,17 +63,22 @@ struct ExperimentConfig {
 /// Reads a scenario file. Throws ConfigError naming the file, line and field.
 ExperimentConfig LoadExperiment(const std::string& path);
 
-/// One trial's signals, one row per 2 ms cycle (true positions; estimates as the sides see them).
+/// One trial's record: a log with one row per 2 ms cycle (MakeTrialLog's channels: true
+/// positions and velocities, the estimates as the sides see them, the true torques, the scale),
+/// and the run loop's fault bookkeeping.
 struct TrialLog {
-  std::vector<double> t;
-  std::vector<JointVector> q_l, q_f, dq_l, dq_f, tau_h_hat, tau_e_hat, tau_h_true, tau_e_true;
-  std::vector<double> scale_newton;  ///< kitchen-scale reading (hard contact) [N], 0.1 g resolution
+  Log log;
   int faults = 0;                    ///< cycles in which a side was faulted
-  /// The first fault: which side, why, at which joint and cycle (index into the records).
+  /// The first fault: which side, why, at which joint and cycle, and the last records before it.
   std::string fault_description;
   long fault_cycle = -1;
-  void WriteCsv(const std::string& path) const;
+  void WriteCsv(const std::string& path) const { s4c::WriteCsv(log, path); }
 };
+
+/// The channels of a trial log: t, q_l, q_f, dq_l, dq_f (true), tau_h_hat, tau_e_hat (the
+/// estimates: minus the leader's, the follower's), tau_h_true, tau_e_true, scale (the kitchen
+/// scale's reading, 0.1 g resolution [N]); `dof` joints, room for `rows` cycles.
+Log MakeTrialLog(int dof, std::size_t rows);
 
 /// Per-joint metrics of one trial.
 struct TrialMetrics {
@@ -104,7 +110,8 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
 TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log);
 
 /// NRMSE(x, ref) per column: RMSE / (max(ref) - min(ref)) * 100 %; NaN if ref is flat.
-JointVector Nrmse(const std::vector<JointVector>& x, const std::vector<JointVector>& ref, size_t from);
+JointVector Nrmse(const Eigen::Ref<const Eigen::MatrixXd>& x, const Eigen::Ref<const Eigen::MatrixXd>& ref,
+                  size_t from);
 
 /// Welch's t-test of two samples: two-sided p-value (1 when either has fewer than 2 values).
 double WelchP(const std::vector<double>& a, const std::vector<double>& b);

@@ -5,43 +5,63 @@
 
 namespace s4c::scenarios {
 
+HoldLog::HoldLog(int dof, std::size_t capacity) {
+  arm_ = ArmChannels::Add(&log_, "", dof);
+  q_true_ = log_.AddJoints("q_true", "rad", dof, "true joint positions (the sim's; scoring only)");
+  dq_true_ = log_.AddJoints("dq_true", "rad/s", dof, "true joint velocities");
+  tau_applied_ = log_.AddJoints("tau_applied", "N m", dof, "torque the drives applied (saturated, quantized, noise)");
+  tau_contact_ = log_.AddJoints("tau_contact_true", "N m", dof, "joint torques of all contact forces on the arm");
+  log_.Reserve(capacity);
+}
+
+void HoldLog::Record(const RunLoop& loop, int i, const sim::SimArm& arm) noexcept {
+  if (!log_.NewRow()) return;
+  arm_.Record(&log_, loop, i);
+  log_.Set(q_true_, arm.TrueQ());
+  log_.Set(dq_true_, arm.TrueDq());
+  log_.Set(tau_applied_, arm.AppliedTorque());
+  log_.Set(tau_contact_, arm.TrueContactTorque());
+}
+
 HoldControllers::HoldControllers(sim::World& world) : world_(world) {
+  std::vector<LoopArm> arms;
   for (int i = 0; i < world.arm_count(); ++i) {
     sim::SimArm& arm = world.arm(i);
-    models_.push_back(
-        std::make_unique<RobotModel>(RobotModel::FromUrdfFile(arm.urdf_path(), arm.chain())));
+    models_.push_back(std::make_unique<RobotModel>(RobotModel::FromUrdfFile(arm.urdf_path(), arm.chain())));
     PidGains gains = PidGains::PaperTableII();
     if (gains.kp.size() != models_.back()->dof())
-      throw ConfigError("hold run: arm '" + arm.name() + "' has " +
-                        std::to_string(models_.back()->dof()) +
+      throw ConfigError("hold run: arm '" + arm.name() + "' has " + std::to_string(models_.back()->dof()) +
                         " controlled joints; the Table II gains cover 4");
     ArmState s = ArmState::Zero(arm.dof());
     arm.Read(&s);
-    controllers_.push_back(
-        std::make_unique<JointHoldController>(*models_.back(), gains, s.q, world.control_period()));
-    states_.push_back(s);
-    torques_.push_back(JointVector::Zero(arm.dof()));
+    controllers_.push_back(std::make_unique<JointHoldController>(*models_.back(), gains, s.q, world.control_period()));
+    arms.push_back({arm.name(), &arm, controllers_.back().get()});
   }
+  clock_ = std::make_unique<sim::LockstepClock>(world);
+  loop_ = std::make_unique<RunLoop>(std::move(arms), *clock_);
 }
 
-Status HoldControllers::Cycle(std::vector<sim::ArmRecorder>* recorders) noexcept {
-  Status worst = Status::kOk;
-  for (int i = 0; i < world_.arm_count(); ++i) {
-    sim::SimArm& arm = world_.arm(i);
-    arm.Read(&states_[i]);
-    const Status s = controllers_[i]->Update(states_[i], &torques_[i]);
-    if (s == Status::kOk || s == Status::kLimit)
-      arm.Write(torques_[i]);
-    else
-      arm.Hold();
-    if (s > worst) worst = s;
-    if (recorders) (*recorders)[i].Record(states_[i], torques_[i], arm, s);
+namespace {
+
+// Records every arm after its controller ran, before the world steps.
+struct RecordArms final : LoopHooks {
+  sim::World& world;
+  std::vector<HoldLog>* logs;
+  RecordArms(sim::World& w, std::vector<HoldLog>* l) : world(w), logs(l) {}
+  void AfterUpdate(const RunLoop& loop) override {
+    for (int i = 0; i < loop.arm_count(); ++i) (*logs)[i].Record(loop, i, world.arm(i));
   }
-  const Status w = world_.Step();
-  return w > worst ? w : worst;
+};
+
+}  // namespace
+
+Status HoldControllers::Cycle(std::vector<HoldLog>* logs) noexcept {
+  if (!logs) return loop_->Cycle();
+  RecordArms hooks(world_, logs);
+  return loop_->Cycle(&hooks);
 }
 
-HoldRunResult RunHold(sim::World& world, double duration, std::vector<sim::ArmRecorder>* recorders,
+HoldRunResult RunHold(sim::World& world, double duration, std::vector<HoldLog>* logs,
                       const std::function<void(double)>& progress) {
   HoldControllers controllers(world);
   std::vector<JointVector> q_ref;
@@ -55,15 +75,15 @@ HoldRunResult RunHold(sim::World& world, double duration, std::vector<sim::ArmRe
   const double t0 = world.time();
   const auto start = std::chrono::steady_clock::now();
   for (long c = 0; c < cycles; ++c) {
-    if (controllers.Cycle(recorders) == Status::kFault) ++result.faults;
+    controllers.Cycle(logs);
     for (int i = 0; i < world.arm_count(); ++i)
-      result.max_error[i] =
-          result.max_error[i].cwiseMax((world.arm(i).TrueQ() - q_ref[i]).cwiseAbs());
+      result.max_error[i] = result.max_error[i].cwiseMax((world.arm(i).TrueQ() - q_ref[i]).cwiseAbs());
     if (progress && (c + 1) % per_second == 0) progress(static_cast<double>(c + 1) / cycles);
   }
-  result.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.simulated_seconds = world.time() - t0;
+  result.faults = static_cast<int>(controllers.loop().faulted_cycles());
+  result.first_fault = controllers.loop().DescribeFirstFault();
   result.warnings = world.warning_count();
   return result;
 }

@@ -1,7 +1,9 @@
 #include <s4c/scenarios/identification.h>
 
 #include <s4c/controller/ident/signal.h>
+#include <s4c/controller/run/run_loop.h>
 #include <s4c/controller/teleop/joint_hold.h>
+#include <s4c/sim/lockstep_clock.h>
 #include <s4c/scenarios/config.h>
 
 #include <Eigen/Cholesky>
@@ -21,96 +23,152 @@ void ProcessingOptions::Validate() const {
     throw ConfigError("processing: source: expected 'measured' or 'truth', found '" + source + "'");
 }
 
-IdentLog CollectLog(sim::World& world, const std::string& arm_name, const FourierTrajectory& traj, double duration) {
+Log MakeIdentLog(int n, std::size_t rows) {
+  Log log;
+  log.AddScalar("t", "s", "time of the measurement");
+  log.AddJoints("q", "rad", n, "measured joint positions");
+  log.AddJoints("dq", "rad/s", n, "reported joint velocities");
+  log.AddJoints("tau", "N m", n, "commanded torque of the cycle, as the drives took it");
+  log.AddJoints("q_true", "rad", n, "true joint positions");
+  log.AddJoints("dq_true", "rad/s", n, "true joint velocities");
+  log.AddJoints("ddq_true", "rad/s^2", n, "true joint accelerations at the start of the period");
+  log.AddJoints("tau_applied", "N m", n, "torque the drives applied");
+  log.AddJoints("tau_contact_true", "N m", n, "joint torques of contact forces (should stay zero)");
+  log.Reserve(rows);
+  return log;
+}
+
+namespace {
+
+// The hold controller with its reference moved along the excitation trajectory each cycle.
+class ExcitationTracker final : public Controller {
+ public:
+  ExcitationTracker(const RobotModel& model, const FourierTrajectory& traj, double t0, const JointVector& q0, double period)
+      : hold_(model, PidGains::PaperTableII(), q0, period), traj_(traj), t0_(t0) {}
+  int dof() const noexcept override { return hold_.dof(); }
+  void Reset(const ArmState& s) noexcept override { hold_.Reset(s); }
+  Status Update(const ArmState& s, const Message* in, JointVector* tau, Message* out) noexcept override {
+    traj_.Evaluate(s.t - t0_, &q_ref_, &dq_ref_, &ddq_ref_);
+    hold_.set_reference(q_ref_);
+    return hold_.Update(s, in, tau, out);
+  }
+  Fault fault() const noexcept override { return hold_.fault(); }
+
+ private:
+  JointHoldController hold_;
+  const FourierTrajectory& traj_;
+  double t0_;
+  JointVector q_ref_, dq_ref_, ddq_ref_;
+};
+
+// Logs the tracked arm: what it reports and its truth before the step, then what the step did.
+struct IdentHooks final : LoopHooks {
+  Log& log;
+  sim::SimArm& arm;
+  int target;
+  bool failed = false;
+  ArmState next;
+  int t, q, dq, tau, q_true, dq_true, ddq_true, applied, contact;
+  IdentHooks(Log& l, sim::SimArm& a, int i)
+      : log(l), arm(a), target(i), next(ArmState::Zero(a.dof())), t(l.Index("t")), q(l.Index("q")), dq(l.Index("dq")),
+        tau(l.Index("tau")), q_true(l.Index("q_true")), dq_true(l.Index("dq_true")), ddq_true(l.Index("ddq_true")),
+        applied(l.Index("tau_applied")), contact(l.Index("tau_contact_true")) {}
+  void AfterUpdate(const RunLoop& loop) override {
+    log.NewRow();
+    const ArmState& s = loop.state(target);
+    log.Set(t, s.t);
+    log.Set(q, s.q);
+    log.Set(dq, s.dq);
+    log.Set(q_true, arm.TrueQ());
+    log.Set(dq_true, arm.TrueDq());
+  }
+  void AfterCycle(const RunLoop& loop) override {
+    if (loop.clock_status() == Status::kFault || arm.holding()) {
+      failed = true;
+      return;
+    }
+    log.Set(ddq_true, arm.TrueDdqAtPeriodStart());
+    log.Set(applied, arm.AppliedTorque());
+    log.Set(contact, arm.TrueContactTorque());
+    arm.Read(&next);
+    log.Set(tau, next.tau_cmd);  // the command of this cycle, as the drives took it
+  }
+};
+
+}  // namespace
+
+Log CollectLog(sim::World& world, const std::string& arm_name, const FourierTrajectory& traj, double duration) {
   sim::SimArm& arm = world.arm(arm_name);
+  if (traj.dof() != arm.dof())
+    throw ConfigError("identification: trajectory for " + std::to_string(traj.dof()) + " joints, arm '" + arm_name +
+                      "' has " + std::to_string(arm.dof()));
   std::vector<std::unique_ptr<RobotModel>> models;
-  std::vector<std::unique_ptr<JointHoldController>> controllers;
-  std::vector<ArmState> states;
+  std::vector<std::unique_ptr<Controller>> controllers;
+  std::vector<LoopArm> arms;
   int target = -1;
+  const double t0 = world.time();
   for (int i = 0; i < world.arm_count(); ++i) {
     sim::SimArm& a = world.arm(i);
     if (&a == &arm) target = i;
     models.push_back(std::make_unique<RobotModel>(RobotModel::FromUrdfFile(a.urdf_path(), a.chain())));
     ArmState s = ArmState::Zero(a.dof());
     a.Read(&s);
-    controllers.push_back(std::make_unique<JointHoldController>(*models.back(), PidGains::PaperTableII(), s.q,
-                                                                world.control_period()));
-    states.push_back(s);
+    if (i == target)
+      controllers.push_back(std::make_unique<ExcitationTracker>(*models.back(), traj, t0, s.q, world.control_period()));
+    else
+      controllers.push_back(
+          std::make_unique<JointHoldController>(*models.back(), PidGains::PaperTableII(), s.q, world.control_period()));
+    arms.push_back({a.name(), &a, controllers.back().get()});
   }
-  if (traj.dof() != arm.dof())
-    throw ConfigError("identification: trajectory for " + std::to_string(traj.dof()) + " joints, arm '" + arm_name +
-                      "' has " + std::to_string(arm.dof()));
-  IdentLog log;
-  log.period = world.control_period();
+  sim::LockstepClock clock(world);
+  RunLoop loop(std::move(arms), clock);
   const long cycles = std::lround(duration / world.control_period());
-  const double t0 = world.time();
-  JointVector q_ref, dq_ref, ddq_ref, tau;
+  Log log = MakeIdentLog(arm.dof(), static_cast<std::size_t>(cycles));
+  IdentHooks hooks(log, arm, target);
   for (long c = 0; c < cycles; ++c) {
-    for (int i = 0; i < world.arm_count(); ++i) {
-      sim::SimArm& a = world.arm(i);
-      a.Read(&states[i]);
-      if (i == target) {
-        traj.Evaluate(states[i].t - t0, &q_ref, &dq_ref, &ddq_ref);
-        controllers[i]->set_reference(q_ref);
-      }
-      if (controllers[i]->Update(states[i], &tau) == Status::kNotFinite) a.Hold();
-      a.Write(tau);
-    }
-    const ArmState& s = states[target];
-    log.q.push_back(s.q);
-    log.dq.push_back(s.dq);
-    log.q_true.push_back(arm.TrueQ());
-    log.dq_true.push_back(arm.TrueDq());
-    if (world.Step() == Status::kFault || arm.holding())
-      throw Error("identification: arm '" + arm_name + "' faulted at t = " + std::to_string(world.time()) + " s");
-    log.ddq_true.push_back(arm.TrueDdqAtPeriodStart());
-    log.tau_applied.push_back(arm.AppliedTorque());
-    ArmState next;
-    arm.Read(&next);
-    log.tau.push_back(next.tau_cmd);  // the command of this cycle, as the drives took it
-    log.max_contact_torque = std::max(log.max_contact_torque, arm.TrueContactTorque().cwiseAbs().maxCoeff());
+    loop.Cycle(&hooks);
+    if (hooks.failed)
+      throw Error("identification: arm '" + arm_name + "' faulted at t = " + std::to_string(world.time()) + " s" +
+                  (loop.first_fault().happened ? " (" + loop.DescribeFirstFault() + ")" : ""));
   }
   return log;
 }
 
 namespace {
 
-Eigen::MatrixXd Stack(const std::vector<JointVector>& rows, const char* what) {
-  const int n = rows.empty() ? 0 : static_cast<int>(rows[0].size());
-  Eigen::MatrixXd m(rows.size(), n);
-  for (size_t k = 0; k < rows.size(); ++k) {
-    if (!rows[k].allFinite())
+Eigen::MatrixXd Stack(const Log& log, const char* what) {
+  const Eigen::MatrixXd m = log.Values(log.Index(what));
+  for (Eigen::Index k = 0; k < m.rows(); ++k)
+    if (!m.row(k).allFinite())
       throw ConfigError(std::string("identification data: ") + what + " holds a NaN or infinity at sample " +
                         std::to_string(k));
-    m.row(static_cast<Eigen::Index>(k)) = rows[k].transpose();
-  }
   return m;
 }
 
 }  // namespace
 
-IdentData Process(const IdentLog& log, const ProcessingOptions& o) {
+IdentData Process(const Log& log, double period, const ProcessingOptions& o) {
   o.Validate();
-  const int n = static_cast<int>(log.size());
-  const int start = static_cast<int>(std::lround(o.trim_start / log.period));
-  const int end = static_cast<int>(std::lround(o.trim_end / log.period));
+  const int n = static_cast<int>(log.rows());
+  const int start = static_cast<int>(std::lround(o.trim_start / period));
+  const int end = static_cast<int>(std::lround(o.trim_end / period));
   if (n - start - end < 50)
-    throw ConfigError("identification data: " + std::to_string(n) + " samples (" + std::to_string(n * log.period) +
+    throw ConfigError("identification data: " + std::to_string(n) + " samples (" + std::to_string(n * period) +
                       " s) leave fewer than 50 after trimming " + std::to_string(o.trim_start) + " s and " +
                       std::to_string(o.trim_end) + " s");
   IdentData d;
   if (o.source == "truth") {
-    d.q = Stack(log.q_true, "q_true");
-    d.dq = Stack(log.dq_true, "dq_true");
-    d.ddq = Stack(log.ddq_true, "ddq_true");
-    d.tau = Stack(log.tau_applied, "tau_applied");
+    d.q = Stack(log, "q_true");
+    d.dq = Stack(log, "dq_true");
+    d.ddq = Stack(log, "ddq_true");
+    d.tau = Stack(log, "tau_applied");
   } else {
-    const IirFilter f = ButterworthLowPass(o.filter_order, o.cutoff_hz, 1.0 / log.period);
-    const Eigen::MatrixXd dq = Stack(log.dq, "dq");
-    d.q = FiltFilt(f, Stack(log.q, "q"));
+    const IirFilter f = ButterworthLowPass(o.filter_order, o.cutoff_hz, 1.0 / period);
+    const Eigen::MatrixXd dq = Stack(log, "dq");
+    d.q = FiltFilt(f, Stack(log, "q"));
     d.dq = FiltFilt(f, dq);
-    d.ddq = FiltFilt(f, CentralDifference(dq, log.period));
-    d.tau = FiltFilt(f, Stack(log.tau, "tau"));
+    d.ddq = FiltFilt(f, CentralDifference(dq, period));
+    d.tau = FiltFilt(f, Stack(log, "tau"));
   }
   const int keep = n - start - end;
   d.q = d.q.middleRows(start, keep).eval();
@@ -242,12 +300,12 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
     traj.Evaluate(0.0, &q0, &dq0, &ddq0);
     s.arms[index].q_initial = q0;
     sim::World world(s);
-    const IdentLog log = CollectLog(world, config.arm, traj, duration);
-    if (log.max_contact_torque > 1e-6)
+    const Log log = CollectLog(world, config.arm, traj, duration);
+    const double contact = log.rows() ? log.Values("tau_contact_true").cwiseAbs().maxCoeff() : 0.0;
+    if (contact > 1e-6)
       throw ConfigError("identification: arm '" + config.arm + "' touched the environment (contact torque " +
-                        std::to_string(log.max_contact_torque) + " N m); narrow the excitation limits in " +
-                        setup.arm_file);
-    return Process(log, config.processing);
+                        std::to_string(contact) + " N m); narrow the excitation limits in " + setup.arm_file);
+    return Process(log, world.control_period(), config.processing);
   };
 
   say("collecting " + std::to_string(config.duration) + " s of excitation");

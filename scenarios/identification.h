@@ -7,6 +7,7 @@
 
 #include <s4c/controller/ident/estimation.h>
 #include <s4c/controller/ident/excitation.h>
+#include <s4c/controller/run/log.h>
 #include <s4c/sim/world.h>
 
 #include <functional>
@@ -15,14 +16,6 @@
 
 namespace s4c::scenarios {
 
-/// One logged run: one row per 2 ms cycle.
-struct IdentLog {
-  double period = 0.002;
-  std::vector<JointVector> q, dq, tau;               ///< as a WAM logs them (measured, commanded)
-  std::vector<JointVector> q_true, dq_true, ddq_true, tau_applied;  ///< the sim's truth
-  double max_contact_torque = 0;                      ///< largest contact torque seen [N m]
-  size_t size() const { return q.size(); }
-};
 
 /// Offline processing, as the paper's group's (defaults: 3rd-order Butterworth at 2.5 Hz,
 /// first 3 s and last 1 s trimmed).
@@ -44,13 +37,18 @@ struct IdentData {
   int samples() const { return static_cast<int>(q.rows()); }
 };
 
-/// Tracks `trajectory` on arm `arm` of `world` for `duration` seconds (the other arms hold
-/// still) and logs every cycle. Throws if the arm faults.
-IdentLog CollectLog(sim::World& world, const std::string& arm, const FourierTrajectory& trajectory,
-                    double duration);
+/// The log of an identification run, one row per control cycle: channels `t`, `q`, `dq` and
+/// `tau` (the command as the drives took it) as a WAM logs them, and the sim's truth `q_true`,
+/// `dq_true`, `ddq_true` (at the period's start), `tau_applied`, `tau_contact_true`.
+Log MakeIdentLog(int dof, std::size_t rows);
 
-/// Processes a log. Throws ConfigError on NaN data or a log shorter than the trim.
-IdentData Process(const IdentLog& log, const ProcessingOptions& options);
+/// Tracks `trajectory` on arm `arm` of `world` for `duration` seconds through the run loop (the
+/// other arms hold still) and logs every cycle (MakeIdentLog). Throws if the arm faults.
+Log CollectLog(sim::World& world, const std::string& arm, const FourierTrajectory& trajectory, double duration);
+
+/// Processes a log sampled every `period` seconds. Throws ConfigError on NaN data or a log
+/// shorter than the trim.
+IdentData Process(const Log& log, double period, const ProcessingOptions& options);
 
 /// Stacks the base regressor and torques of `data` (rows: sample-major, joint-minor).
 void StackBaseRegressor(Regressor& regressor, const BaseParameters& base, const IdentData& data,

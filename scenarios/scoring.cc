@@ -20,72 +20,70 @@
 
 namespace s4c::scenarios {
 
-JointVector Nrmse(const std::vector<JointVector>& x, const std::vector<JointVector>& ref, size_t from) {
-  const int n = ref.empty() ? 0 : static_cast<int>(ref[0].size());
+JointVector Nrmse(const Eigen::Ref<const Eigen::MatrixXd>& x, const Eigen::Ref<const Eigen::MatrixXd>& ref,
+                  size_t from) {
+  const int n = static_cast<int>(ref.cols());
+  const size_t rows = static_cast<size_t>(ref.rows());
   JointVector out(n);
   for (int j = 0; j < n; ++j) {
     double se = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
     size_t count = 0;
-    for (size_t k = from; k < ref.size(); ++k, ++count) {
-      se += (x[k](j) - ref[k](j)) * (x[k](j) - ref[k](j));
-      lo = std::min(lo, ref[k](j));
-      hi = std::max(hi, ref[k](j));
+    for (size_t k = from; k < rows; ++k, ++count) {
+      const Eigen::Index r = static_cast<Eigen::Index>(k);
+      se += (x(r, j) - ref(r, j)) * (x(r, j) - ref(r, j));
+      lo = std::min(lo, ref(r, j));
+      hi = std::max(hi, ref(r, j));
     }
     out(j) = hi - lo > 1e-9 && count ? 100.0 * std::sqrt(se / count) / (hi - lo) : std::nan("");
   }
   return out;
 }
 
-TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log) {
+TrialMetrics Score(const ExperimentConfig& config, const TrialLog& trial) {
   TrialMetrics m;
-  const size_t n = log.t.size();
+  const Log& L = trial.log;
+  const Eigen::MatrixXd q_l = L.Values("q_l"), q_f = L.Values("q_f"), dq_l = L.Values("dq_l"), dq_f = L.Values("dq_f"),
+                        tau_h_hat = L.Values("tau_h_hat"), tau_e_hat = L.Values("tau_e_hat"),
+                        tau_h_true = L.Values("tau_h_true"), tau_e_true = L.Values("tau_e_true");
+  const Eigen::VectorXd scale = L.Values("scale").col(0);
+  const size_t n = L.rows();
   const size_t from = std::min(n, static_cast<size_t>(std::lround(config.analysis_start / 0.002)));
-  m.faults = log.faults;
-  if (log.fault_cycle >= 0) {
-    // The last records before the fault: how the arms moved apart.
-    std::ostringstream d;
-    d << log.fault_description << "; last records (t, q_l - q_f per joint):";
-    for (long k = std::max(0L, log.fault_cycle - 4); k <= log.fault_cycle; ++k) {
-      d << " [" << log.t[k];
-      for (int j = 0; j < 4; ++j) d << " " << log.q_l[k](j) - log.q_f[k](j);
-      d << "]";
-    }
-    m.fault_description = d.str();
-  }
-  m.estimation_nrmse_leader = Nrmse(log.tau_h_hat, log.tau_h_true, from);
-  m.estimation_nrmse_follower = Nrmse(log.tau_e_hat, log.tau_e_true, from);
+  m.faults = trial.faults;
+  m.fault_description = trial.fault_description;
+  m.estimation_nrmse_leader = Nrmse(tau_h_hat, tau_h_true, from);
+  m.estimation_nrmse_follower = Nrmse(tau_e_hat, tau_e_true, from);
   auto rms = [&](auto&& value, size_t begin, int j) {
     double s = 0;
-    for (size_t k = begin; k < n; ++k) s += value(k, j) * value(k, j);
+    for (size_t k = begin; k < n; ++k) s += value(static_cast<Eigen::Index>(k), j) * value(static_cast<Eigen::Index>(k), j);
     return std::sqrt(s / std::max<size_t>(1, n - begin));
   };
-  const int dof = 4;
+  const int dof = static_cast<int>(q_l.cols());
   double energy = 0;
-  for (size_t k = 0; k < n; ++k) {
-    energy += 0.002 * (log.tau_h_true[k].dot(log.dq_l[k]) - log.tau_e_true[k].dot(log.dq_f[k]));
+  for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
+    energy += 0.002 * (tau_h_true.row(k).dot(dq_l.row(k)) - tau_e_true.row(k).dot(dq_f.row(k)));
     m.min_energy = std::min(m.min_energy, energy);
-    const double e = (log.q_l[k] - log.q_f[k]).cwiseAbs().maxCoeff();
+    const double e = (q_l.row(k) - q_f.row(k)).cwiseAbs().maxCoeff();
     m.max_position_error = std::isfinite(e) ? std::max(m.max_position_error, e) : 1e9;
   }
   if (config.kind == ExperimentKind::kFreeMotion) {
-    m.tracking_nrmse = Nrmse(log.q_f, log.q_l, from);
+    m.tracking_nrmse = Nrmse(q_f, q_l, from);
     m.leader_impedance.resize(dof);
     for (int j = 0; j < dof; ++j) {
-      const double torque = rms([&](size_t k, int i) { return log.tau_h_hat[k](i); }, from, j);
-      const double motion = rms([&](size_t k, int i) { return log.q_l[k](i) - log.q_l[0](i); }, from, j);
+      const double torque = rms([&](Eigen::Index k, int i) { return tau_h_hat(k, i); }, from, j);
+      const double motion = rms([&](Eigen::Index k, int i) { return q_l(k, i) - q_l(0, i); }, from, j);
       m.leader_impedance(j) = motion > 0 ? torque / motion : std::nan("");
     }
   } else {
-    m.force_tracking_nrmse = Nrmse(log.tau_e_hat, log.tau_h_hat, from);
+    m.force_tracking_nrmse = Nrmse(tau_e_hat, tau_h_hat, from);
     const size_t steady = static_cast<size_t>(config.steady_start * n);
     m.z11.resize(dof);
     for (int j = 0; j < dof; ++j) {
-      const double torque = rms([&](size_t k, int i) { return log.tau_h_hat[k](i); }, steady, j);
-      const double error = rms([&](size_t k, int i) { return log.q_l[k](i) - log.q_f[k](i); }, steady, j);
+      const double torque = rms([&](Eigen::Index k, int i) { return tau_h_hat(k, i); }, steady, j);
+      const double error = rms([&](Eigen::Index k, int i) { return q_l(k, i) - q_f(k, i); }, steady, j);
       m.z11(j) = error > 0 ? torque / error : std::nan("");
     }
     double s = 0;
-    for (size_t k = steady; k < n; ++k) s += log.scale_newton[k];
+    for (size_t k = steady; k < n; ++k) s += scale(static_cast<Eigen::Index>(k));
     m.scale_mean_newton = s / std::max<size_t>(1, n - steady);
   }
   return m;

@@ -2,6 +2,8 @@
 
 #include <s4c/scenarios/experiments.h>
 
+#include <s4c/controller/model/dynamics.h>
+
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/controller/io/yaml_fields.h>
@@ -9,6 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,7 +27,112 @@ namespace {
 
 constexpr double kGravity = 9.81;
 constexpr double kScaleResolution = 1e-4 * kGravity;  // 0.1 g in newtons
-constexpr double kPayloadLimit = 4.0;                 // kg, the 4-DOF WAM's
+
+}  // namespace
+
+Log MakeTrialLog(int n, std::size_t rows) {
+  Log log;
+  log.AddScalar("t", "s", "time at the start of the cycle");
+  log.AddJoints("q_l", "rad", n, "leader joint positions (true)");
+  log.AddJoints("q_f", "rad", n, "follower joint positions (true)");
+  log.AddJoints("dq_l", "rad/s", n, "leader joint velocities (true)");
+  log.AddJoints("dq_f", "rad/s", n, "follower joint velocities (true)");
+  log.AddJoints("tau_h_hat", "N m", n, "operator torque as the leader estimates it (minus its external-torque estimate)");
+  log.AddJoints("tau_e_hat", "N m", n, "environment torque as the follower estimates it");
+  log.AddJoints("tau_h_true", "N m", n, "operator torque (free motion: the applied torque; hard contact: J^T of the weight)");
+  log.AddJoints("tau_e_true", "N m", n, "environment torque (minus the contact torques on the follower)");
+  log.AddScalar("scale", "N", "kitchen-scale reading, 0.1 g resolution (hard contact; 0 otherwise)");
+  log.Reserve(rows);
+  return log;
+}
+
+namespace {
+
+// The experiment around the loop: before each cycle the operator's torque (free motion) or the
+// weight being hung on (hard contact); after it, one log row from the sim's truth.
+class TrialHooks final : public LoopHooks {
+ public:
+  TrialHooks(const ExperimentConfig& config, int magnitude, int trial, sim::World& world, const Bilateral& system,
+             Log& log)
+      : config_(config),
+        magnitude_(magnitude),
+        world_(world),
+        system_(system),
+        log_(log),
+        leader_(world.arm("leader")),
+        follower_(world.arm("follower")),
+        lm_(leader_.model()),
+        ws_(lm_),
+        contact_(config.kind == ExperimentKind::kHardContact),
+        weight_(contact_ ? config.weights[magnitude] : 0.0),
+        weight_link_(contact_ ? lm_.LinkIndex(config.weight_link) : -1),
+        scale_(contact_ ? world.SensorAddress("kitchen_scale") : -1),
+        weight_body_(contact_ ? world.PayloadId("leader", "weight") : -1),
+        channels_{log.Index("t"), log.Index("q_l"), log.Index("q_f"), log.Index("dq_l"), log.Index("dq_f"),
+                  log.Index("tau_h_hat"), log.Index("tau_e_hat"), log.Index("tau_h_true"), log.Index("tau_e_true"),
+                  log.Index("scale")} {
+    // Operator torque phases differ per trial.
+    phase_.resize(4);
+    for (int j = 0; j < 4; ++j) phase_(j) = 0.7 * trial + 1.3 * j;
+    human_.setZero(4);
+  }
+
+  void BeforeCycle(const RunLoop&) override {
+    t_ = world_.time();
+    // The weight is hung on the tool over load_time, so the leader's truth has a range.
+    loaded_ = config_.load_time > 0 ? std::min(1.0, t_ / config_.load_time) : 1.0;
+    if (contact_) {
+      world_.SetPayloadFraction(weight_body_, loaded_);
+    } else {
+      for (int j = 0; j < 4; ++j)
+        human_(j) = config_.amplitudes[magnitude_](j) * std::sin(2 * M_PI * config_.frequencies(j) * t_ + phase_(j));
+      leader_.SetExternalJointTorque(human_);
+    }
+  }
+
+  void AfterCycle(const RunLoop&) override {
+    if (!log_.NewRow()) return;
+    const auto& c = channels_;
+    q_l_ = leader_.TrueQ();
+    log_.Set(c[0], t_);
+    log_.Set(c[1], q_l_);
+    log_.Set(c[2], follower_.TrueQ());
+    log_.Set(c[3], leader_.TrueDq());
+    log_.Set(c[4], follower_.TrueDq());
+    log_.Set(c[5], -*system_.leader().external_torque());
+    log_.Set(c[6], *system_.follower().external_torque());
+    if (contact_) {
+      // The weights' gravity through the leader's Jacobian is the operator's torque.
+      ForwardKinematics(lm_, ws_, q_l_);
+      PointJacobian(lm_, ws_, weight_link_, config_.weight_offset, &J_);
+      log_.Set(c[7], J_.topRows<3>().transpose() * Eigen::Vector3d(0, 0, -loaded_ * weight_ * kGravity));
+      log_.Set(c[9], kScaleResolution * std::nearbyint(world_.data()->sensordata[scale_] / kScaleResolution));
+    } else {
+      log_.Set(c[7], human_);
+      log_.Set(c[9], 0.0);
+    }
+    // The follower pushes on its surroundings with minus the contact torque it receives.
+    log_.Set(c[8], -follower_.TrueContactTorque());
+  }
+
+ private:
+  const ExperimentConfig& config_;
+  int magnitude_;
+  sim::World& world_;
+  const Bilateral& system_;
+  Log& log_;
+  sim::SimArm& leader_;
+  sim::SimArm& follower_;
+  const RobotModel& lm_;
+  DynamicsWorkspace ws_;
+  bool contact_;
+  double weight_;
+  int weight_link_, scale_, weight_body_;
+  std::array<int, 10> channels_;
+  JointVector phase_, human_, q_l_;
+  Jacobian J_;
+  double t_ = 0, loaded_ = 1;
+};
 
 }  // namespace
 
@@ -33,94 +141,32 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
   scene.seed = config.seed * 1000u + static_cast<unsigned>(magnitude) * 10u + static_cast<unsigned>(trial);
   for (auto& arm : scene.arms) arm.q_initial = config.start;
-  const bool contact = config.kind == ExperimentKind::kHardContact;
-  double weight = 0;
-  if (contact) {
-    weight = config.weights[magnitude];
+  if (config.kind == ExperimentKind::kHardContact) {
     sim::Payload p;
     p.name = "weight";
     p.link = config.weight_link;
     p.pos = config.weight_offset;
-    p.mass = weight;
+    p.mass = config.weights[magnitude];
     scene.arms[0].payloads.push_back(p);
   }
   sim::World world(scene);
   Bilateral system(world, MakeBilateralConfig(config, controller));
-  sim::SimArm& leader = world.arm("leader");
-  sim::SimArm& follower = world.arm("follower");
-  const RobotModel& lm = leader.model();
-  DynamicsWorkspace ws(lm);
-  const int weight_link = contact ? lm.LinkIndex(config.weight_link) : -1;
-  const int scale = contact ? world.SensorAddress("kitchen_scale") : -1;
-  const int weight_body = contact ? world.PayloadId("leader", "weight") : -1;
-
-  const size_t cycles = static_cast<size_t>(std::lround(config.duration / world.control_period()));
-  TrialLog log;
-  for (auto* v : {&log.q_l, &log.q_f, &log.dq_l, &log.dq_f, &log.tau_h_hat, &log.tau_e_hat, &log.tau_h_true, &log.tau_e_true}) v->reserve(cycles);
-  log.t.reserve(cycles);
-  log.scale_newton.reserve(cycles);
-  // Operator torque phases differ per trial.
-  JointVector phase(4);
-  for (int j = 0; j < 4; ++j) phase(j) = 0.7 * trial + 1.3 * j;
-  JointVector human = JointVector::Zero(4);
-  Jacobian J;
-  for (size_t c = 0; c < cycles; ++c) {
-    const double t = world.time();
-    // The weight is hung on the tool over load_time, so the leader's truth has a range.
-    const double loaded = config.load_time > 0 ? std::min(1.0, t / config.load_time) : 1.0;
-    if (contact) world.SetPayloadFraction(weight_body, loaded);
-    if (!contact) {
-      for (int j = 0; j < 4; ++j)
-        human(j) = config.amplitudes[magnitude](j) * std::sin(2 * M_PI * config.frequencies(j) * t + phase(j));
-      leader.SetExternalJointTorque(human);
-    }
-    if (system.Cycle() == Status::kFault) {
-      if (log.fault_cycle < 0) {
-        log.fault_cycle = static_cast<long>(c);
-        log.fault_description = DescribeFault(system, t);
-      }
-      ++log.faults;
-    }
-    log.t.push_back(t);
-    log.q_l.push_back(leader.TrueQ());
-    log.q_f.push_back(follower.TrueQ());
-    log.dq_l.push_back(leader.TrueDq());
-    log.dq_f.push_back(follower.TrueDq());
-    log.tau_h_hat.push_back(-system.leader().tau_ext());
-    log.tau_e_hat.push_back(system.follower().tau_ext());
-    if (contact) {
-      // The weights' gravity through the leader's Jacobian is the operator's torque.
-      ForwardKinematics(lm, ws, leader.TrueQ());
-      PointJacobian(lm, ws, weight_link, config.weight_offset, &J);
-      log.tau_h_true.push_back(J.topRows<3>().transpose() * Eigen::Vector3d(0, 0, -loaded * weight * kGravity));
-      log.scale_newton.push_back(kScaleResolution * std::nearbyint(world.data()->sensordata[scale] / kScaleResolution));
-    } else {
-      log.tau_h_true.push_back(human);
-      log.scale_newton.push_back(0.0);
-    }
-    // The follower pushes on its surroundings with minus the contact torque it receives.
-    log.tau_e_true.push_back(-follower.TrueContactTorque());
+  const std::size_t cycles = static_cast<std::size_t>(std::lround(config.duration / world.control_period()));
+  TrialLog out;
+  out.log = MakeTrialLog(4, cycles);
+  TrialHooks hooks(config, magnitude, trial, world, system, out.log);
+  system.loop().Run(cycles, &hooks);
+  const RunLoop& loop = system.loop();
+  out.faults = static_cast<int>(loop.faulted_cycles());
+  if (loop.first_fault().happened) {
+    out.fault_cycle = static_cast<long>(loop.first_fault().cycle);
+    out.fault_description = loop.DescribeFirstFault();
   }
   if (!end_png.empty()) {
     sim::OffscreenRenderer renderer(world.model(), 640, 480);
     sim::WritePng(end_png, renderer.Render(world.data(), config.camera));
   }
-  return log;
-}
-
-void TrialLog::WriteCsv(const std::string& path) const {
-  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
-  if (!f) throw Error(path + ": cannot write the trial log");
-  std::fprintf(f.get(), "t");
-  for (const char* g : {"q_l", "q_f", "tau_h_hat", "tau_e_hat", "tau_h_true", "tau_e_true"})
-    for (int j = 1; j <= 4; ++j) std::fprintf(f.get(), ",%s%d", g, j);
-  std::fprintf(f.get(), ",scale_N\n");
-  for (size_t k = 0; k < t.size(); ++k) {
-    std::fprintf(f.get(), "%.3f", t[k]);
-    for (const auto* v : {&q_l, &q_f, &tau_h_hat, &tau_e_hat, &tau_h_true, &tau_e_true})
-      for (int j = 0; j < 4; ++j) std::fprintf(f.get(), ",%.6g", (*v)[k](j));
-    std::fprintf(f.get(), ",%.5g\n", scale_newton[k]);
-  }
+  return out;
 }
 
 }  // namespace s4c::scenarios

@@ -16,13 +16,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def read(path):
+    """Columns of an s4c log CSV by name without the unit: `q_l.J1[rad]` -> "q_l.J1"."""
     with open(path) as f:
         rows = list(csv.reader(f))
-    head = rows[0]
+    head = [h.split("[")[0] for h in rows[0]]
     cols = {h: [] for h in head}
     for r in rows[1:]:
         for h, v in zip(head, r):
-            cols[h].append(float(v))
+            cols[h].append(float(v) if v else float("nan"))
     return cols
 
 
@@ -51,9 +52,9 @@ def main():
     for name, m in meta["controllers"].items():
         d = read(os.path.join(out, m["trial_csv"]))
         t = d["t"]
-        body = [a + b > threshold for a, b in zip(d["contact_upper_arm"], d["contact_forearm"])]
+        body = [a + b > threshold for a, b in zip(d["contact.upper_arm"], d["contact.forearm"])]
         any_contact = [a + b + c + e > threshold for a, b, c, e in
-                       zip(d["contact_upper_arm"], d["contact_forearm"], d["contact_end_effector"], d["contact_base"])]
+                       zip(d["contact.upper_arm"], d["contact.forearm"], d["contact.end_effector"], d["contact.base"])]
         fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
         for ax in axes:
             for a, b in spans(t, any_contact):
@@ -61,11 +62,11 @@ def main():
             for a, b in spans(t, body):
                 ax.axvspan(a, b, color="tab:purple", alpha=0.15, lw=0)
         for j in range(4):
-            axes[0].plot(t, d[f"q_l{j + 1}"], color=colors[j], lw=1.2, label=f"J{j + 1} leader")
-            axes[0].plot(t, d[f"q_f{j + 1}"], color=colors[j], lw=1.0, ls="--", label=f"J{j + 1} follower")
-            axes[1].plot(t, d[f"tau_h_hat{j + 1}"], color=colors[j], lw=1.2, label=f"J{j + 1} tau_h_hat")
-            axes[1].plot(t, d[f"tau_e_hat{j + 1}"], color=colors[j], lw=1.0, ls="--", label=f"J{j + 1} tau_e_hat")
-            axes[1].plot(t, d[f"tau_e_true{j + 1}"], color=colors[j], lw=0.6, ls=":")
+            axes[0].plot(t, d[f"q_l.J{j + 1}"], color=colors[j], lw=1.2, label=f"J{j + 1} leader")
+            axes[0].plot(t, d[f"q_f.J{j + 1}"], color=colors[j], lw=1.0, ls="--", label=f"J{j + 1} follower")
+            axes[1].plot(t, d[f"tau_h_hat.J{j + 1}"], color=colors[j], lw=1.2, label=f"J{j + 1} tau_h_hat")
+            axes[1].plot(t, d[f"tau_e_hat.J{j + 1}"], color=colors[j], lw=1.0, ls="--", label=f"J{j + 1} tau_e_hat")
+            axes[1].plot(t, d[f"tau_e_true.J{j + 1}"], color=colors[j], lw=0.6, ls=":")
         axes[0].set_ylabel("joint position [rad]")
         axes[0].legend(fontsize=6, ncol=4, loc="upper left")
         axes[1].set_ylabel("external torque [N m]")

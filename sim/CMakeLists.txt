@@ -3,7 +3,6 @@ add_library(s4c_sim
   world.cc
   door.cc
   video_writer.cc
-  recorder.cc
   offscreen_renderer.cc
 )
 add_library(s4c::sim ALIAS s4c_sim)

@@ -23,6 +23,7 @@
 // gravity compensation plus the PID, as the paper's system.
 
 #include <s4c/controller/estimation/external_torque.h>
+#include <s4c/controller/run/controller.h>
 #include <s4c/controller/teleop/joint_pid.h>
 #include <s4c/controller/teleop/link.h>
 #include <s4c/controller/teleop/supervisor.h>
@@ -55,7 +56,7 @@ struct ArmSideConfig {
   void Validate(int dof) const;
 };
 
-class ArmSide {
+class ArmSide final : public Controller {
  public:
   /// `model` and `params` (the identified parameters) must outlive the side.
   ArmSide(const RobotModel& model, const DynamicParameters& params, const ArmSideConfig& config, double period);
@@ -65,10 +66,14 @@ class ArmSide {
   /// apply (zero after a fault: the backend must hold) and the outgoing message. Returns kOk,
   /// kLimit (saturated), kLinkLost (holding until the other side is heard again) or kFault.
   /// Real-time safe: no allocation, no exceptions.
-  Status Update(const ArmState& own, const Message* other, JointVector* tau, Message* out) noexcept;
+  Status Update(const ArmState& own, const Message* other, JointVector* tau, Message* out) noexcept override;
 
   /// Restarts at `state`: estimators at rest, PID cleared, unlinked until heard from.
-  void Reset(const ArmState& state) noexcept;
+  void Reset(const ArmState& state) noexcept override;
+  int dof() const noexcept override { return model_.dof(); }
+  Fault fault() const noexcept override { return supervisor_.fault(); }
+  int fault_joint() const noexcept override { return supervisor_.fault_joint(); }
+  const JointVector* external_torque() const noexcept override { return &estimator_.tau_ext(); }
 
   const ArmSideConfig& config() const noexcept { return config_; }
   /// This side's raw external-torque estimate (sign convention of external_torque.h).

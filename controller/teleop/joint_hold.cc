@@ -17,14 +17,36 @@ JointHoldController::JointHoldController(const RobotModel& model, const PidGains
   u_.setZero(model.dof());
 }
 
-Status JointHoldController::Update(const ArmState& state, JointVector* tau) noexcept {
+void JointHoldController::Reset(const ArmState&) noexcept {
+  pid_.Reset();
+  fault_ = Fault::kNone;
+  sequence_ = 0;
+}
+
+Status JointHoldController::Update(const ArmState& state, const Message*, JointVector* tau, Message* out) noexcept {
   tau->setZero(model_.dof());
+  if (out) {
+    out->sequence = ++sequence_;
+    out->t = state.t;
+    out->q = state.q;
+    out->dq = state.dq;
+    out->ddq.setZero(model_.dof());
+    out->tau_ext.setZero(model_.dof());
+  }
+  if (fault_ != Fault::kNone) return Status::kFault;
   Status s = GravityTorque(model_, ws_, state.q, &g_);
-  if (s != Status::kOk) return s;
-  s = pid_.Step(q_ref_, state.q, &u_);
-  if (s == Status::kBadSize || s == Status::kNotFinite) return s;
+  if (s == Status::kOk) s = pid_.Step(q_ref_, state.q, &u_);
+  if (s == Status::kBadSize || s == Status::kNotFinite) {
+    fault_ = Fault::kNonFiniteInput;
+    return Status::kFault;
+  }
   *tau = g_ + u_;
-  return tau->allFinite() ? s : Status::kNotFinite;
+  if (!tau->allFinite()) {
+    tau->setZero(model_.dof());
+    fault_ = Fault::kNonFiniteOutput;
+    return Status::kFault;
+  }
+  return s;
 }
 
 }  // namespace s4c

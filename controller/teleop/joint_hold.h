@@ -1,24 +1,31 @@
 #pragma once
-// The simplest controller that exercises a backend: hold a joint pose with a PID plus gravity
-// compensation from the nominal model,
+// The simplest controller that exercises a backend: hold (or track) a joint pose with a PID plus
+// gravity compensation from the nominal model,
 //   tau = g_hat(q) + PID(q_ref - q).
+// Runs alone (no link): it ignores incoming messages and sends its own measured state.
 
-#include <s4c/controller/backend.h>
 #include <s4c/controller/model/dynamics.h>
+#include <s4c/controller/run/controller.h>
 #include <s4c/controller/teleop/joint_pid.h>
 
 namespace s4c {
 
-class JointHoldController {
+class JointHoldController final : public Controller {
  public:
   /// Throws ConfigError if q_ref or the gains do not match the model's dof.
   JointHoldController(const RobotModel& model, const PidGains& gains, const JointVector& q_ref,
                       double period);
   JointHoldController(RobotModel&&, const PidGains&, const JointVector&, double) = delete;
-  /// One cycle: torque from the measured state. Real-time safe; on a bad state returns its
-  /// Status with tau = 0.
-  Status Update(const ArmState& state, JointVector* tau) noexcept;
+
+  int dof() const noexcept override { return model_.dof(); }
+  /// Clears the PID and the fault; keeps the reference. Real-time safe.
+  void Reset(const ArmState& state) noexcept override;
+  /// One cycle: torque from the measured state. A state of the wrong size or not finite latches
+  /// Fault::kNonFiniteInput (tau = 0, kFault until Reset). Real-time safe.
+  Status Update(const ArmState& state, const Message* in, JointVector* tau, Message* out) noexcept override;
+  Fault fault() const noexcept override { return fault_; }
   const JointVector& reference() const noexcept { return q_ref_; }
+  /// New reference pose [rad] (size dof). Real-time safe.
   void set_reference(const JointVector& q_ref) noexcept { q_ref_ = q_ref; }
 
  private:
@@ -26,6 +33,8 @@ class JointHoldController {
   DynamicsWorkspace ws_;
   JointPid pid_;
   JointVector q_ref_, g_, u_;
+  Fault fault_ = Fault::kNone;
+  std::uint64_t sequence_ = 0;
 };
 
 }  // namespace s4c

@@ -531,12 +531,11 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
   sim::WritePng((fs::path(out_dir) / "start.png").string(), renderer.Render(world.data(), args.camera));
 
   const size_t cycles = static_cast<size_t>(std::lround(duration / world.control_period())) + 1;
-  std::vector<sim::ArmRecorder> recorders;
-  for (int i = 0; i < world.arm_count(); ++i)
-    recorders.emplace_back(world.arm(i).name(), world.arm(i).dof(), cycles);
+  std::vector<HoldLog> logs;
+  for (int i = 0; i < world.arm_count(); ++i) logs.emplace_back(world.arm(i).dof(), cycles);
   std::fprintf(stderr, "s4c run: %s, %d arms holding their home pose for %.1f s\n", scene_path.c_str(),
                world.arm_count(), duration);
-  const HoldRunResult result = RunHold(world, duration, &recorders, [&](double f) {
+  const HoldRunResult result = RunHold(world, duration, &logs, [&](double f) {
     std::fprintf(stderr, "\r  %5.1f %%  t = %.1f s", 100 * f, world.time());
     std::fflush(stderr);
   });
@@ -557,7 +556,7 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
   for (int i = 0; i < world.arm_count(); ++i) {
     const auto& name = world.arm(i).name();
     const std::string csv = (fs::path(out_dir) / (name + ".csv")).string();
-    recorders[i].WriteCsv(csv);
+    WriteCsv(logs[i].log(), csv);
     metrics["arms"][name]["max_hold_error_rad"] = ToJson(result.max_error[i]);
     metrics["arms"][name]["log"] = name + ".csv";
     const bool ok = result.max_error[i].maxCoeff() < 1e-3;
@@ -578,8 +577,7 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
          << "x real time), " << world.substeps() << " physics substeps per 2 ms control period, "
          << result.faults << " faults, " << result.warnings << " MuJoCo warnings.\n\n"
          << "![start](start.png) ![end](end.png)\n\n"
-         << "Logs: one CSV per arm (`t`, measured `q`/`dq`, reported `tau_cmd`, controller output `tau`, "
-            "true `q_true`/`dq_true`, `tau_applied` by the drives, `tau_contact_true`).\n";
+         << "Logs: one CSV per arm, columns:\n\n" << DescribeChannels(logs[0].log()) << "\n";
   std::printf("wrote %s (report.md, metrics.json, %d CSV logs, start.png, end.png)\n", out_dir.c_str(),
               world.arm_count());
   std::printf("max hold error: ");

@@ -25,8 +25,8 @@ void BM_DoorRun(benchmark::State& state, const char* controller, bool key_frames
   double simulated = 0;
   for (auto _ : state) {
     const DoorLog log = RunDoorTrial(Config(), controller, render);
-    simulated += log.t.back();
-    benchmark::DoNotOptimize(log.door_angle.back());
+    simulated += log.end_time();
+    benchmark::DoNotOptimize(log.log.rows());
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }

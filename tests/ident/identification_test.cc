@@ -233,29 +233,34 @@ TEST(IdentificationErrors, PoorExcitationIsRefusedAsRankDeficient) {
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { SolveOls(W, tau); }), HasSubstr("rank deficient"));
 }
 
-IdentLog SmallLog(int samples) {
-  IdentLog log;
+Log SmallLog(int samples, int nan_at = -1) {
+  Log log = MakeIdentLog(4, static_cast<std::size_t>(samples));
   for (int k = 0; k < samples; ++k) {
+    log.NewRow();
     JointVector v = JointVector::Constant(4, 0.1 * k);
-    for (auto* s : {&log.q, &log.dq, &log.tau, &log.q_true, &log.dq_true, &log.ddq_true, &log.tau_applied})
-      s->push_back(v);
+    for (const char* s : {"q", "dq", "tau", "q_true", "dq_true", "ddq_true", "tau_applied", "tau_contact_true"})
+      log.Set(log.Index(s), v);
+    log.Set(log.Index("t"), 0.002 * k);
+    if (k == nan_at) {
+      v(2) = std::nan("");
+      log.Set(log.Index("dq"), v);
+    }
   }
   return log;
 }
 
 TEST(IdentificationErrors, NanInTheDataIsRefusedWithTheSample) {
-  IdentLog log = SmallLog(5000);
-  log.dq[1234](2) = std::nan("");
-  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { Process(log, {}); }),
+  const Log log = SmallLog(5000, 1234);
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { Process(log, 0.002, {}); }),
               ::testing::AllOf(HasSubstr("dq"), HasSubstr("1234")));
 }
 
 TEST(IdentificationErrors, ALogShorterThanTheTrimIsRefused) {
   // 3.5 s of data, 3 s + 1 s trimmed.
-  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { Process(SmallLog(1750), {}); }), HasSubstr("trimming"));
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { Process(SmallLog(1750), 0.002, {}); }), HasSubstr("trimming"));
   ProcessingOptions bad;
   bad.source = "guess";
-  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { Process(SmallLog(5000), bad); }), HasSubstr("source"));
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { Process(SmallLog(5000), 0.002, bad); }), HasSubstr("source"));
 }
 
 TEST(IdentificationErrors, MissingParameterFileAndFieldsAreNamed) {

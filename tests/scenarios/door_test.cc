@@ -88,13 +88,13 @@ TEST(Door, CycleWithContactAllocatesNothing) {
     door.Update();
     return system.Cycle();
   };
-  for (int k = 0; k < 1500; ++k) ASSERT_NE(cycle(), Status::kFault) << DescribeFault(system, world.time());
+  for (int k = 0; k < 1500; ++k) ASSERT_NE(cycle(), Status::kFault) << system.loop().DescribeFirstFault();
   double touching = 0;
   long allocations = 0;
   {
     testing::NoAllocScope guard;
     for (int k = 0; k < 500; ++k) {
-      EXPECT_EQ(cycle(), Status::kOk) << DescribeFault(system, world.time());
+      EXPECT_EQ(cycle(), Status::kOk) << system.loop().DescribeFirstFault();
       for (double f : world.arm("follower").BodyContactForce()) touching += f;
     }
     allocations = guard.allocations();
@@ -123,11 +123,14 @@ TEST_F(DoorRun, LatchHoldsUntilTheHandleReleasesItThenTheDoorOpens) {
   EXPECT_EQ(metrics_.faults, 0) << metrics_.fault_description;
   ASSERT_TRUE(std::isfinite(metrics_.time_to_unlatch));
   bool pushed_while_latched = false;
-  for (size_t k = 0; k < log_.t.size(); ++k) {
-    if (!log_.latched[k]) continue;
-    EXPECT_LE(log_.door_angle[k], config_.door.play + 1e-3) << "t = " << log_.t[k];
-    EXPECT_LT(log_.handle_angle[k], config_.door.release_angle + 0.02) << "t = " << log_.t[k];
-    pushed_while_latched = pushed_while_latched || log_.contact[k][static_cast<int>(BodyPart::kEndEffector)] > 1.0;
+  const Log& L = log_.log;
+  const auto t = L.Values("t"), latched = L.Values("latched"), door = L.Values("door_angle"),
+             handle = L.Values("handle_angle"), contact = L.Values("contact");
+  for (Eigen::Index k = 0; k < t.rows(); ++k) {
+    if (latched(k, 0) == 0.0) continue;
+    EXPECT_LE(door(k, 0), config_.door.play + 1e-3) << "t = " << t(k, 0);
+    EXPECT_LT(handle(k, 0), config_.door.release_angle + 0.02) << "t = " << t(k, 0);
+    pushed_while_latched = pushed_while_latched || contact(k, static_cast<int>(BodyPart::kEndEffector)) > 1.0;
   }
   EXPECT_TRUE(pushed_while_latched);  // the tool was on the handle before the bolt gave
   EXPECT_TRUE(metrics_.opened());
@@ -139,10 +142,12 @@ TEST_F(DoorRun, ForearmContactShowsUpInTheFollowersEstimate) {
   const int fa = static_cast<int>(BodyPart::kForearm), ee = static_cast<int>(BodyPart::kEndEffector);
   JointVector mean_true = JointVector::Zero(4), mean_hat = JointVector::Zero(4);
   int n = 0;
-  for (size_t k = 0; k < log_.t.size(); ++k) {
-    if (log_.contact[k][fa] < 2.0 || log_.contact[k][ee] > 0.0) continue;
-    mean_true += log_.tau_e_true[k];
-    mean_hat += log_.tau_e_hat[k];
+  const Log& L = log_.log;
+  const auto contact = L.Values("contact"), tau_e_true = L.Values("tau_e_true"), tau_e_hat = L.Values("tau_e_hat");
+  for (Eigen::Index k = 0; k < contact.rows(); ++k) {
+    if (contact(k, fa) < 2.0 || contact(k, ee) > 0.0) continue;
+    mean_true += tau_e_true.row(k).transpose();
+    mean_hat += tau_e_hat.row(k).transpose();
     ++n;
   }
   ASSERT_GT(n, 1000) << "less than two seconds of forearm-only contact";

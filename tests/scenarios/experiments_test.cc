@@ -30,13 +30,10 @@ TEST(Metrics, WelchPValueMatchesTheStudentDistribution) {
 }
 
 TEST(Metrics, NrmseIsRmseOverTheReferenceRange) {
-  std::vector<JointVector> ref, x;
+  Eigen::MatrixXd ref(100, 2), x(100, 2);
   for (int k = 0; k < 100; ++k) {
-    JointVector r(2), v(2);
-    r << k / 99.0 * 4.0, 1.0;  // range 4; a flat second column
-    v << r(0) + (k % 2 ? 0.2 : -0.2), 1.0;
-    ref.push_back(r);
-    x.push_back(v);
+    ref.row(k) << k / 99.0 * 4.0, 1.0;  // range 4; a flat second column
+    x.row(k) << ref(k, 0) + (k % 2 ? 0.2 : -0.2), 1.0;
   }
   const JointVector n = Nrmse(x, ref, 0);
   EXPECT_NEAR(n(0), 100.0 * 0.2 / 4.0, 1e-9);

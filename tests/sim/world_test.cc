@@ -193,8 +193,8 @@ TEST(World, FullHoldCycleAllocatesNothing) {
   if (!testing::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   World world(DefaultScene());
   scenarios::HoldControllers hold(world);
-  std::vector<ArmRecorder> recorders;
-  for (int i = 0; i < world.arm_count(); ++i) recorders.emplace_back(world.arm(i).name(), 4, 1000);
+  std::vector<scenarios::HoldLog> recorders;
+  for (int i = 0; i < world.arm_count(); ++i) recorders.emplace_back(4, 1000);
   for (int i = 0; i < 10; ++i) hold.Cycle(&recorders);  // warm up
   long allocations = 0;
   {
@@ -203,7 +203,7 @@ TEST(World, FullHoldCycleAllocatesNothing) {
     allocations = guard.allocations();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(recorders[0].size(), 510u);
+  EXPECT_EQ(recorders[0].log().rows(), 510u);
 }
 
 TEST(World, BadSceneInputIsRefusedWithTheFileNamed) {

@@ -42,18 +42,18 @@ void ExpectEstimateMatchesForce(EstimatorKind kind, const std::string& link, con
                                   world.control_period());
   const Eigen::Vector3d F(15.0, -10.0, -20.0);
   world.SetPointForce(0, "follower", link, p_L, F);
-  ArmState s, sl;
-  JointVector tau, tau_l;
-  for (int c = 0; c < 2500; ++c) {
-    arm.Read(&s);
-    estimator.Update(s.q, s.dq, s.tau_cmd);
-    hold.Update(s, &tau);
-    arm.Write(tau);
-    world.arm("leader").Read(&sl);
-    hold_leader.Update(sl, &tau_l);
-    world.arm("leader").Write(tau_l);
-    world.Step();
-  }
+  // The estimator watches the follower: each cycle it sees the state its controller saw.
+  struct Watch final : LoopHooks {
+    ExternalTorqueEstimator& estimator;
+    explicit Watch(ExternalTorqueEstimator& e) : estimator(e) {}
+    void AfterUpdate(const RunLoop& loop) override {
+      const ArmState& s = loop.state(1);
+      estimator.Update(s.q, s.dq, s.tau_cmd);
+    }
+  } watch(estimator);
+  sim::LockstepClock clock(world);
+  RunLoop loop({{"leader", &world.arm("leader"), &hold_leader}, {"follower", &arm, &hold}}, clock);
+  loop.Run(2500, &watch);
   DynamicsWorkspace ws(model);
   ForwardKinematics(model, ws, arm.TrueQ());
   Jacobian J;
@@ -231,13 +231,13 @@ TEST(Bilateral, FollowerTracksTheLeaderPushedByAKnownTorque) {
     human(0) = 8.0 * std::sin(2 * M_PI * 0.5 * c * 0.002);  // the "operator" swings the leader about J1
     world.arm("leader").SetExternalJointTorque(human);
     max_q = std::max(max_q, std::fabs(world.arm("leader").TrueQ()(0)));
-    ASSERT_NE(system.Cycle(), Status::kFault) << "cycle " << c << " leader " << ToString(system.leader().supervisor().fault()) << " joint " << system.leader().supervisor().fault_joint() << " follower " << ToString(system.follower().supervisor().fault()) << " joint " << system.follower().supervisor().fault_joint() << " ql " << world.arm("leader").TrueQ().transpose() << " dql " << world.arm("leader").TrueDq().transpose();
+    ASSERT_NE(system.Cycle(), Status::kFault) << "cycle " << c << ": " << system.loop().DescribeFirstFault();
     if (c > 250) max_error = std::max(max_error, std::fabs(world.arm("leader").TrueQ()(0) - world.arm("follower").TrueQ()(0)));
   }
   EXPECT_GT(max_q, 0.1) << "the leader should have moved";
   EXPECT_LT(max_error, 0.05);
-  EXPECT_TRUE(system.leader().linked());
-  EXPECT_TRUE(system.follower().linked());
+  EXPECT_TRUE(dynamic_cast<const ArmSide&>(system.leader()).linked());
+  EXPECT_TRUE(dynamic_cast<const ArmSide&>(system.follower()).linked());
 }
 
 TEST(Bilateral, SilenceUnlinksAndHolds) {
@@ -248,7 +248,7 @@ TEST(Bilateral, SilenceUnlinksAndHolds) {
   Status last = Status::kOk;
   for (int c = 0; c < 500; ++c) last = system.Cycle();
   EXPECT_EQ(last, Status::kLinkLost);
-  EXPECT_FALSE(system.leader().linked());
+  EXPECT_FALSE(dynamic_cast<const ArmSide&>(system.leader()).linked());
   // Holding: the arms stay at home.
   EXPECT_LT((world.arm("leader").TrueQ() - Scene(false).arms[0].q_initial).cwiseAbs().maxCoeff(), 5e-3);
 }
@@ -258,7 +258,7 @@ TEST(Bilateral, FullCycleOfEveryArchitectureAllocatesNothing) {
   for (const char* name : {"2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB"}) {
     sim::World world(Scene(false));
     scenarios::BilateralConfig config;
-    config.architecture = ParseArchitecture(name);
+    config.controller = name;
     config.link.jitter_cycles = 2;
     config.link.loss = 0.05;
     scenarios::Bilateral system(world, config);
@@ -275,7 +275,7 @@ TEST(Bilateral, MomentumObserverAndOwnStateFeedForwardAllocateNothing) {
   for (const EstimatorKind kind : {EstimatorKind::kInverseDynamics, EstimatorKind::kMomentumObserver}) {
     sim::World world(Scene(false));
     scenarios::BilateralConfig config;
-    config.architecture = Architecture::k4cDC;
+    config.controller = "4c-DC";
     for (ArmSideConfig* side : {&config.leader, &config.follower}) {
       side->estimator.kind = kind;
       side->feedforward_at = FeedForwardAt::kOwnArm;

@@ -286,4 +286,19 @@ ArmMjcf ArmMjcfFromUrdf(const urdf::ModelInterface& urdf, const RobotModel& mode
   return out;
 }
 
+std::string StandaloneMjcf(const ArmMjcf& arm, const std::string& model_name) {
+  const std::string open = "<mujoco>", close = "</mujoco>";
+  const auto begin = arm.xml.find(open), end = arm.xml.rfind(close);
+  if (begin == std::string::npos || end == std::string::npos || end < begin)
+    throw ModelError("mjcf: the generated fragment has no <mujoco> element");
+  const std::string body = arm.xml.substr(begin + open.size(), end - begin - open.size());
+  return "<mujoco model=\"" + model_name + "\">\n"
+         "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
+         "  <option timestep=\"0.0005\" integrator=\"Euler\" gravity=\"0 0 -9.81\"/>\n"
+         "  <worldbody>\n"
+         "    <light name=\"key\" pos=\"0 -2 3.5\" dir=\"0 0.5 -1\"/>\n"
+         "    <geom name=\"floor\" type=\"plane\" size=\"3 3 0.1\" contype=\"1\" conaffinity=\"2\"/>\n" +
+         body + "  </worldbody>\n</mujoco>\n";
+}
+
 }  // namespace s4c::sim

@@ -47,4 +47,9 @@ ArmMjcf ArmMjcfFromUrdf(const urdf::ModelInterface& urdf, const RobotModel& mode
                         const ArmPlant& plant, const std::string& prefix,
                         const std::vector<Payload>& payloads = {});
 
+/// A complete MJCF model holding one arm's fragment: compiler and option settings as the scenes
+/// use them (radians, explicit inertias, Euler at 0.5 ms), a floor, a light, and the arm fixed at
+/// the world origin. MuJoCo loads it as it is (`s4c model mjcf` prints it).
+std::string StandaloneMjcf(const ArmMjcf& arm, const std::string& model_name);
+
 }  // namespace s4c::sim

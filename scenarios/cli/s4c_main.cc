@@ -213,13 +213,13 @@ int ModelId(const ModelArgs& args, const std::string& q_text, const std::string&
   return 0;
 }
 
-int ModelMjcf(const ModelArgs& args, const std::string& prefix) {
+int ModelMjcf(const ModelArgs& args, const std::string& prefix, bool fragment) {
   std::string urdf_path;
   const RobotModel model = args.Load(&urdf_path);
   auto urdf = ParseUrdfFile(urdf_path);
   const sim::ArmMjcf out = sim::ArmMjcfFromUrdf(*urdf, model, ArmPlant::Ideal(model.dof()), prefix);
   for (const auto& w : out.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  std::cout << out.xml;
+  std::cout << (fragment ? out.xml : sim::StandaloneMjcf(out, model.name()));
   return 0;
 }
 
@@ -611,10 +611,13 @@ int main(int argc, char** argv) {
   id->add_option("--dq", dq, "joint velocities [rad/s] (default 0)");
   id->add_option("--ddq", ddq, "joint accelerations [rad/s^2] (default 0)");
   id->add_flag("--json", id_json, "print JSON");
-  CLI::App* mjcf = model->add_subcommand("mjcf", "print the MJCF the simulator generates from the URDF");
+  CLI::App* mjcf = model->add_subcommand("mjcf", "print a loadable MJCF model of the arm, as the simulator generates it from the URDF");
   mjcf_args.Add(mjcf);
   std::string prefix;
   mjcf->add_option("--prefix", prefix, "name prefix, e.g. leader/");
+  bool mjcf_fragment = false;
+  mjcf->add_flag("--fragment", mjcf_fragment,
+                 "print only the arm's bodies, as a scene includes them (<include file=...> inside a body)");
 
   CLI::App* base_params = model->add_subcommand("base-params", "count and names of the base parameters (Gautier's numerical method)");
   ModelArgs base_args;
@@ -707,7 +710,7 @@ int main(int argc, char** argv) {
   try {
     if (info->parsed()) return ModelInfo(info_args, info_json);
     if (id->parsed()) return ModelId(id_args, q, dq, ddq, id_json);
-    if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix);
+    if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix, mjcf_fragment);
     if (base_params->parsed()) return BaseParams(base_args, terms, base_json);
     if (identify->parsed()) return Identify(identify_scene.scene, ia);
     if (reproduce->parsed()) return Reproduce(repro_out, repro_only, repro_reidentify, !repro_no_render);

@@ -54,7 +54,18 @@ foreach(part controller sim scenarios hw)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${part} ${S4C_BUILD_INCLUDE_DIR}/s4c/${part} SYMBOLIC)
 endforeach()
 
-# Where the model files live, so that built programs find them from any working directory.
+# The build tree has the install layout: programs in bin/, data in share/s4c/ (links to the
+# source folders), so a built program finds its data the way an installed one does, relative
+# to its own location (scenarios/data_paths.h).
+if(NOT CMAKE_RUNTIME_OUTPUT_DIRECTORY)
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+endif()
+set(S4C_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/s4c)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/${S4C_INSTALL_DATADIR})
+foreach(part models scenarios scripts)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${part} ${CMAKE_BINARY_DIR}/${S4C_INSTALL_DATADIR}/${part} SYMBOLIC)
+endforeach()
+# The source models/ folder, for the tests only (the libraries and programs use data_paths.h).
 set(S4C_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 
 add_subdirectory(controller)

@@ -2,6 +2,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(s4c_scenarios
   config.cc
+  data_paths.cc
   hold_run.cc
   identification.cc
   identification_report.cc
@@ -20,7 +21,10 @@ add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios
   PUBLIC s4c::sim s4c::io s4c::ident s4c::urdf
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json s4c_warnings)
-target_compile_definitions(s4c_scenarios PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}")
+# Where an installed s4c keeps its data, the last place data_paths.cc looks (an install
+# location, never the source tree).
+set_source_files_properties(data_paths.cc PROPERTIES
+  COMPILE_DEFINITIONS S4C_INSTALL_FULL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/s4c")
 
 add_executable(s4c cli/s4c_main.cc)
 target_link_libraries(s4c PRIVATE s4c::scenarios CLI11::CLI11 nlohmann_json::nlohmann_json

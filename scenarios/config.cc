@@ -9,37 +9,19 @@
 #include <filesystem>
 #include <sstream>
 
-#ifndef S4C_MODELS_DIR
-#define S4C_MODELS_DIR "models"
-#endif
-
 namespace s4c::scenarios {
 namespace fs = std::filesystem;
 using namespace yaml;
-namespace {
-
-}  // namespace
 
 std::string RunPlotScript(const std::string& script, const std::vector<std::string>& args) {
   const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   static const bool matplotlib = std::system((py + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) == 0;
   if (!matplotlib) return py + " with matplotlib not found: plots skipped";
-  std::string cmd = py + " '" + (fs::path(ModelsDir()).parent_path() / "scripts" / script).string() + "'";
+  const std::string path = ScriptPath(script);
+  if (!fs::exists(path)) return "plot script " + path + " not found: plots skipped";
+  std::string cmd = py + " '" + path + "'";
   for (const auto& a : args) cmd += " '" + a + "'";
   return std::system((cmd + " > /dev/null 2>&1").c_str()) == 0 ? "" : "plot script failed: " + cmd;
-}
-
-std::string ModelsDir() {
-  if (const char* env = std::getenv("S4C_MODELS")) return env;
-  return S4C_MODELS_DIR;
-}
-
-std::string ModelPath(const std::string& relative) {
-  const fs::path p(relative);
-  if (p.is_absolute() || fs::exists(p)) return p.string();
-  const fs::path in_models = fs::path(ModelsDir()) / p;
-  const fs::path in_checkout = fs::path(ModelsDir()).parent_path() / p;  // e.g. scenarios/*.yaml
-  return (fs::exists(in_models) || !fs::exists(in_checkout) ? in_models : in_checkout).string();
 }
 
 std::vector<std::string> SplitList(const std::string& text) {

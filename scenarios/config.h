@@ -4,6 +4,7 @@
 // expected versus found value.
 
 #include <s4c/controller/io/arm_file.h>
+#include <s4c/scenarios/data_paths.h>
 #include <s4c/sim/world.h>
 
 #include <optional>
@@ -16,15 +17,10 @@ namespace s4c::scenarios {
 /// at its home pose. Throws ConfigError / ModelError.
 sim::SceneConfig LoadScene(const std::string& path);
 
-/// The models/ folder of this build (compiled in), or $S4C_MODELS if that is set.
-std::string ModelsDir();
-/// `relative` as given if it exists, else under ModelsDir(), else under the checkout that holds
-/// ModelsDir() (for scenarios/*.yaml).
-std::string ModelPath(const std::string& relative);
-
-/// Runs scripts/<script> of the checkout with `args` (each quoted) under Debian's /usr/bin/python3,
-/// where python3-matplotlib lives (another python3 may come first on PATH). Returns "" when the
-/// script ran, else a one-line note: matplotlib missing, or the command that failed.
+/// Runs the plot script ScriptPath(script) with `args` (each quoted) under Debian's
+/// /usr/bin/python3, where python3-matplotlib lives (another python3 may come first on PATH).
+/// Returns "" when the script ran, else a one-line note: matplotlib or the script missing, or
+/// the command that failed.
 std::string RunPlotScript(const std::string& script, const std::vector<std::string>& args);
 
 /// Splits "a,b,c" or "a b c" into its items.

@@ -596,8 +596,7 @@ int main(int argc, char** argv) {
   using namespace s4c::scenarios;
   CLI::App app{"s4c: sensorless four-channel bilateral teleoperation testbed (Barrett WAMs, MuJoCo)"};
   app.require_subcommand(1);
-  app.footer("Model and scenario files are looked up relative to the working directory, then in models/ (" +
-             ModelsDir() + ", or $S4C_MODELS), then in the checkout holding it.");
+  app.footer(DataLookupNote());
 
   CLI::App* model = app.add_subcommand("model", "inspect a robot model (URDF or arm file)");
   model->require_subcommand(1);

@@ -73,6 +73,8 @@ add_subdirectory(sim)
 add_subdirectory(hw)
 add_subdirectory(scenarios)
 
+include(cmake/install.cmake)
+
 if(S4C_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -23,19 +23,19 @@ add_library(s4c_core
 add_library(s4c::core ALIAS s4c_core)
 target_include_directories(s4c_core PUBLIC $<BUILD_INTERFACE:${S4C_BUILD_INCLUDE_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(s4c_core PUBLIC Eigen3::Eigen PRIVATE s4c_warnings)
+target_link_libraries(s4c_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:s4c_warnings>)
 
 add_library(s4c_urdf model/urdf_model.cc)
 add_library(s4c::urdf ALIAS s4c_urdf)
 target_link_libraries(s4c_urdf PUBLIC s4c_core
-                      PRIVATE ${urdfdom_LIBRARIES} console_bridge::console_bridge s4c_warnings)
-target_include_directories(s4c_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
+                      PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge
+                              $<BUILD_INTERFACE:s4c_warnings>)
 
 find_package(NLopt REQUIRED)
 add_library(s4c_ident ident/signal.cc ident/excitation.cc ident/estimation.cc)
 add_library(s4c::ident ALIAS s4c_ident)
-target_link_libraries(s4c_ident PUBLIC s4c_core PRIVATE NLopt::nlopt s4c_warnings)
+target_link_libraries(s4c_ident PUBLIC s4c_core PRIVATE NLopt::nlopt $<BUILD_INTERFACE:s4c_warnings>)
 
 add_library(s4c_io io/yaml_fields.cc io/arm_file.cc io/parameter_file.cc)
 add_library(s4c::io ALIAS s4c_io)
-target_link_libraries(s4c_io PUBLIC s4c_core yaml-cpp PRIVATE s4c_warnings)
+target_link_libraries(s4c_io PUBLIC s4c_core yaml-cpp PRIVATE $<BUILD_INTERFACE:s4c_warnings>)

@@ -20,7 +20,7 @@ add_library(s4c_scenarios
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios
   PUBLIC s4c::sim s4c::io s4c::ident s4c::urdf
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json s4c_warnings)
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:s4c_warnings>)
 # Where an installed s4c keeps its data, the last place data_paths.cc looks (an install
 # location, never the source tree).
 set_source_files_properties(data_paths.cc PROPERTIES

@@ -8,6 +8,6 @@ add_library(s4c_sim
 )
 add_library(s4c::sim ALIAS s4c_sim)
 target_link_libraries(s4c_sim
-  PUBLIC s4c::core s4c::urdf s4c_mujoco
-  PRIVATE ${urdfdom_LIBRARIES} PkgConfig::OSMESA PNG::PNG ${CMAKE_DL_LIBS} s4c_warnings)
-target_include_directories(s4c_sim PRIVATE ${urdfdom_INCLUDE_DIRS})
+  PUBLIC s4c::core s4c::urdf $<BUILD_INTERFACE:s4c_mujoco> $<INSTALL_INTERFACE:s4c::mujoco>
+  PRIVATE urdfdom::urdfdom_model PkgConfig::OSMESA PNG::PNG ${CMAKE_DL_LIBS}
+          $<BUILD_INTERFACE:s4c_warnings>)

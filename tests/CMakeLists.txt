@@ -9,8 +9,30 @@ target_include_directories(s4c_test_support PUBLIC ${PROJECT_SOURCE_DIR} ${urdfd
 target_link_libraries(s4c_test_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
                       Eigen3::Eigen s4c::urdf)
 
-# Every *_test.cc below this folder is one test program.
+# Every *_test.cc below this folder is one test program. A *_core_test.cc links only the
+# real-time library and the URDF loader that builds its models (s4c::core, s4c::urdf): no
+# MuJoCo, OSMesa, NLopt or yaml-cpp, which CoreTestsLinkOnlyTheRealTimeLibraries checks in the
+# linked program. Every other test links s4c::scenarios.
 file(GLOB_RECURSE S4C_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+file(GLOB_RECURSE S4C_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_core_test.cc)
+list(REMOVE_ITEM S4C_TEST_SOURCES ${S4C_CORE_TEST_SOURCES})
+set(S4C_CORE_TESTS "")
+foreach(source ${S4C_CORE_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE s4c::core s4c::urdf GTest::gtest_main s4c_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  list(APPEND S4C_CORE_TESTS $<TARGET_FILE:${name}>)
+endforeach()
+if(S4C_CORE_TESTS)
+  add_test(NAME Package.CoreTestsLinkOnlyTheRealTimeLibraries
+           COMMAND ${CMAKE_COMMAND} "-DREADELF=${CMAKE_READELF}" "-DPROGRAMS=${S4C_CORE_TESTS}"
+                   "-DFORBIDDEN=mujoco;OSMesa;nlopt;yaml-cpp;png;GL"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_needed.cmake)
+endif()
+
 foreach(source ${S4C_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})

@@ -49,6 +49,11 @@ foreach(source ${S4C_TEST_SOURCES})
   endif()
 endforeach()
 
+# The package test installs this build tree and runs the installed program and the scripts.
+set(package_test_definitions S4C_SOURCE_DIR="${PROJECT_SOURCE_DIR}" S4C_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    S4C_CMAKE_COMMAND="${CMAKE_COMMAND}" S4C_CMAKE_GENERATOR="${CMAKE_GENERATOR}")
+set_source_files_properties(scenarios/package_test.cc PROPERTIES COMPILE_DEFINITIONS "${package_test_definitions}")
+
 # The URDFs are generated: fail if they and their generator drift apart.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)

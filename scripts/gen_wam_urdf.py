@@ -2,9 +2,9 @@
 """Writes models/wam/leader.urdf and models/wam/follower.urdf from the published WAM tables.
 
 The URDFs are the source of truth for each arm's rigid-body model; this script is their
-provenance: every number below is from ../shared/reference/wam.md (libbarrett wam4.conf /
-wam7w.conf, the Barrett manual, the haptic-wrist gravity calibration) or derived from those
-in the comments. Run it again after changing a number and commit both outputs.
+provenance: every number below is from libbarrett's config/wam4.conf / config/wam7w.conf,
+the Barrett manual or the haptic-wrist gravity calibration (docs/models.md), or derived from
+those in the comments. Run it again after changing a number and commit both outputs.
 
 Frame layout. Link i's frame is DH frame i (standard DH, T_i = Rz(theta_i) Tz(d_i) Tx(a_i)
 Rx(alpha_i)). URDF rotates a child *after* its joint origin, so each DH row becomes a

@@ -1,6 +1,6 @@
 # The simulated plant: what the real WAMs have that the controllers' rigid-body models do not.
-# Sources: ../shared/reference/wam.md (libbarrett wam4.conf / wam7w.conf, Sousa IJRR 2014,
-# the paper's group). One entry per controlled joint (J1-J4).
+# Sources: libbarrett wam4.conf / wam7w.conf, Sousa IJRR 2014, the paper's group (docs/models.md).
+# One entry per controlled joint (J1-J4).
 #
 # Friction: tau_f = F_v v + (F_c + (F_s - F_c) exp(-(v/v_s)^2)) sign(v).
 #   viscous / coulomb: leader = the 4-DOF arm identified by the paper's group;

@@ -15,3 +15,4 @@ endif()
 find_package(s4c 0.1 REQUIRED)
 
 add_subdirectory(inverse_dynamics)
+add_subdirectory(own_controller)

@@ -1,4 +1,5 @@
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.Math (header-only): Student's t for Welch's test
 
 add_library(s4c_scenarios
   config.cc
@@ -10,6 +11,7 @@ add_library(s4c_scenarios
   experiment_config.cc
   trial.cc
   scoring.cc
+  format.cc
   evaluation.cc
   door_config.cc
   door_trial.cc
@@ -18,8 +20,8 @@ add_library(s4c_scenarios
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios
-  PUBLIC s4c::sim s4c::io s4c::ident s4c::urdf
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json s4c_warnings)
+  PUBLIC s4c::sim s4c::io s4c::ident s4c::urdf nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp Boost::headers s4c_warnings)
 target_compile_definitions(s4c_scenarios PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}")
 
 add_executable(s4c cli/s4c_main.cc)

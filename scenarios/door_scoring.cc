@@ -1,37 +1,18 @@
-// Scoring of a door run: per-phase tracking and estimation, task outcome.
+// Scoring of a door run: per-phase tracking and estimation (the primitives of scoring.h over
+// the samples of each phase), task outcome.
 
 #include <s4c/scenarios/door_study.h>
+#include <s4c/scenarios/scoring.h>
 
-#include <s4c/controller/model/dynamics.h>
-#include <s4c/scenarios/config.h>
-#include <s4c/scenarios/scenario_fields.h>
-#include <s4c/controller/io/yaml_fields.h>
-#include <s4c/sim/offscreen_renderer.h>
-#include <s4c/sim/video_writer.h>
-
-#include <yaml-cpp/yaml.h>
-
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <memory>
 
 namespace s4c::scenarios {
-
 namespace {
 
-// NRMSE over the samples where `mask` holds.
-JointVector MaskedNrmse(const std::vector<JointVector>& x, const std::vector<JointVector>& ref, const std::vector<char>& mask) {
-  std::vector<JointVector> a, b;
-  for (size_t k = 0; k < mask.size(); ++k)
-    if (mask[k]) a.push_back(x[k]), b.push_back(ref[k]);
-  if (a.empty()) {
-    JointVector n(ref.empty() ? 4 : static_cast<int>(ref[0].size()));
-    n.setConstant(std::nan(""));
-    return n;
-  }
-  return Nrmse(a, b, 0);
+Eigen::MatrixXd Stack(const std::vector<JointVector>& rows) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), rows.empty() ? 0 : rows[0].size());
+  for (size_t k = 0; k < rows.size(); ++k) m.row(static_cast<Eigen::Index>(k)) = rows[k].transpose();
+  return m;
 }
 
 }  // namespace
@@ -64,11 +45,15 @@ DoorMetrics ScoreDoor(const DoorStudyConfig& config, const DoorLog& log) {
     if (std::isnan(m.time_to_unlatch) && !log.latched[k]) m.time_to_unlatch = log.t[k];
     if (std::isnan(m.time_to_open) && log.door_angle[k] >= config.open_angle) m.time_to_open = log.t[k];
   }
-  m.tracking_free = MaskedNrmse(log.q_f, log.q_l, free);
-  m.tracking_contact = MaskedNrmse(log.q_f, log.q_l, contact);
-  m.force_tracking_contact = MaskedNrmse(log.tau_e_hat, log.tau_h_hat, contact);
-  m.estimation_contact = MaskedNrmse(log.tau_e_hat, log.tau_e_true, contact);
-  m.estimation_body = MaskedNrmse(log.tau_e_hat, log.tau_e_true, body);
+  const Eigen::MatrixXd q_l = Stack(log.q_l), q_f = Stack(log.q_f), tau_h_hat = Stack(log.tau_h_hat),
+                        tau_e_hat = Stack(log.tau_e_hat), tau_e_true = Stack(log.tau_e_true);
+  auto in = [](const Eigen::MatrixXd& x, const std::vector<char>& mask) { return SelectRows(x, mask); };
+  m.tracking_free = TrackingNrmse(in(q_f, free), in(q_l, free));
+  m.tracking_contact = TrackingNrmse(in(q_f, contact), in(q_l, contact));
+  m.force_tracking_contact = ForceTrackingNrmse(in(tau_e_hat, contact), in(tau_h_hat, contact));
+  m.force_tracking_free = ForceTrackingNrmse(in(tau_e_hat, free), in(tau_h_hat, free));
+  m.estimation_contact = EstimationNrmse(in(tau_e_hat, contact), in(tau_e_true, contact));
+  m.estimation_body = EstimationNrmse(in(tau_e_hat, body), in(tau_e_true, body));
   return m;
 }
 

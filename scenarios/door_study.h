@@ -97,6 +97,7 @@ struct DoorMetrics {
   // Per joint, J1-J4.
   JointVector tracking_free, tracking_contact;  ///< NRMSE(q_f, q_l) [%] outside / during contact
   JointVector force_tracking_contact;           ///< NRMSE(tau_e_hat, tau_h_hat) during contact [%]
+  JointVector force_tracking_free;              ///< the same outside contact [%]
   JointVector estimation_contact;               ///< NRMSE(tau_e_hat, tau_e_true) during contact [%]
   JointVector estimation_body;                  ///< the same while the forearm or upper arm touches [%]
   // Task outcome.

@@ -84,13 +84,11 @@ std::vector<double> Values(const std::vector<TrialMetrics>& trials, const std::s
   return v;
 }
 
-void MeanStd(const std::vector<double>& v, double* m, double* s) {
-  double a = 0;
-  for (double x : v) a += x;
-  *m = v.empty() ? std::nan("") : a / v.size();
-  double b = 0;
-  for (double x : v) b += (x - *m) * (x - *m);
-  *s = v.size() > 1 ? std::sqrt(b / (v.size() - 1)) : 0.0;
+// The one summary of scoring.h.
+void MeanAndStd(const std::vector<double>& v, double* m, double* s) {
+  const MeanStd summary = Summarize(v);
+  *m = summary.mean;
+  *s = summary.std;
 }
 
 std::string F(double v) {
@@ -157,7 +155,7 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
         for (int joint = 0; joint < 4; ++joint) {
           const std::vector<double> v = Values(trials, c, m.field, joint);
           double mean, std;
-          MeanStd(v, &mean, &std);
+          MeanAndStd(v, &mean, &std);
           const double p = c == "4c-DC" ? 1.0 : WelchP(v, Values(trials, "4c-DC", m.field, joint));
           md << " " << F(mean) << " (" << F(std) << ")" << (p < 0.05 ? " *" : "") << " |";
           jm["mean"].push_back(std::isfinite(mean) ? json(mean) : json(nullptr));
@@ -186,12 +184,12 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
     const std::vector<TrialMetrics>* fmt = &r.trials[free_motion[0]];
     auto mean = [](const std::vector<TrialMetrics>& t, const std::string& c, JointVector TrialMetrics::*f, int joint) {
       double m, s;
-      MeanStd(Values(t, c, f, joint), &m, &s);
+      MeanAndStd(Values(t, c, f, joint), &m, &s);
       return m;
     };
     auto cell = [&](const std::vector<TrialMetrics>& t, const std::string& c, JointVector TrialMetrics::*f, int joint) {
       double m, s;
-      MeanStd(Values(t, c, f, joint), &m, &s);
+      MeanAndStd(Values(t, c, f, joint), &m, &s);
       return F(m) + " (" + F(s) + ")";
     };
     md << "## Table III: external-torque estimation NRMSE, mean (std) %\n\n"

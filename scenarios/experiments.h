@@ -11,6 +11,7 @@
 // Scenario files (scenarios/*.yaml) hold the settings; LoadExperiment reads them.
 
 #include <s4c/scenarios/bilateral.h>
+#include <s4c/scenarios/scoring.h>
 
 #include <functional>
 #include <string>
@@ -100,13 +101,11 @@ struct TrialMetrics {
 TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial,
                   const std::string& end_png = "");
 
-/// Metrics of a trial log.
+/// Metrics of a trial log, by the primitives of scoring.h.
 TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log);
 
-/// NRMSE(x, ref) per column: RMSE / (max(ref) - min(ref)) * 100 %; NaN if ref is flat.
-JointVector Nrmse(const std::vector<JointVector>& x, const std::vector<JointVector>& ref, size_t from);
-
-/// Welch's t-test of two samples: two-sided p-value (1 when either has fewer than 2 values).
-double WelchP(const std::vector<double>& a, const std::vector<double>& b);
+/// Passive: the two-port never gave out more than kPassivityTolerance of energy
+/// (min_energy > -kPassivityTolerance).
+bool Passive(const TrialMetrics& m);
 
 }  // namespace s4c::scenarios

@@ -3,6 +3,7 @@
 #include <s4c/controller/ident/signal.h>
 #include <s4c/controller/teleop/joint_hold.h>
 #include <s4c/scenarios/config.h>
+#include <s4c/scenarios/scoring.h>
 
 #include <Eigen/Cholesky>
 
@@ -139,20 +140,11 @@ void StackBaseRegressor(Regressor& regressor, const BaseParameters& base, const 
 }
 
 JointVector TorqueNrmse(const Eigen::MatrixXd& W_b, const Eigen::VectorXd& tau, const Eigen::VectorXd& pi_b, int n) {
+  // Stacked sample-major, joint-minor: a row-major samples x joints view of each.
+  using RowMajor = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
   const Eigen::VectorXd pred = W_b * pi_b;
   const Eigen::Index m = tau.size() / n;
-  JointVector nrmse(n);
-  for (int j = 0; j < n; ++j) {
-    double se = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (Eigen::Index s = 0; s < m; ++s) {
-      const double t = tau(s * n + j);
-      se += (pred(s * n + j) - t) * (pred(s * n + j) - t);
-      lo = std::min(lo, t);
-      hi = std::max(hi, t);
-    }
-    nrmse(j) = 100.0 * std::sqrt(se / m) / (hi - lo);
-  }
-  return nrmse;
+  return Nrmse(RowMajor(pred.data(), m, n), RowMajor(tau.data(), m, n));
 }
 
 Eigen::VectorXd PlantStandardParameters(const Regressor& regressor, const ArmPlant& plant) {

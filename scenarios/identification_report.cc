@@ -1,6 +1,7 @@
 #include <s4c/scenarios/identification_report.h>
 
 #include <s4c/scenarios/config.h>
+#include <s4c/scenarios/scoring.h>
 
 #include <cmath>
 #include <cstdio>
@@ -20,12 +21,11 @@ std::string F(const char* fmt, double v) {
   return b;
 }
 
-void MeanStd(const std::vector<double>& v, double* mean, double* std) {
-  double s = 0, s2 = 0;
-  for (double x : v) s += x;
-  *mean = v.empty() ? 0 : s / v.size();
-  for (double x : v) s2 += (x - *mean) * (x - *mean);
-  *std = v.size() > 1 ? std::sqrt(s2 / (v.size() - 1)) : 0.0;
+// The one summary of scoring.h.
+void MeanAndStd(const std::vector<double>& v, double* mean, double* std) {
+  const MeanStd summary = Summarize(v);
+  *mean = summary.mean;
+  *std = summary.std;
 }
 
 }  // namespace
@@ -46,7 +46,7 @@ std::string TableOne(const std::vector<IdentificationResult>& results, bool feas
       std::vector<double> v;
       for (const auto& run : r.validation) v.push_back(feasible ? run.nrmse_feasible(j) : run.nrmse_ols(j));
       double m, s;
-      MeanStd(v, &m, &s);
+      MeanAndStd(v, &m, &s);
       t << " " << F("%.2f", m) << " (" << F("%.2f", s) << ") |";
     }
     t << "\n";

@@ -1,4 +1,4 @@
-// The transparency experiments: metric helpers, scenario files, and the hard-contact findings
+// The transparency experiments: scenario files, and the hard-contact findings
 // that must hold (4c-DC transmits the operator's torque; force feedback doubles Z11).
 
 #include <s4c/scenarios/config.h>
@@ -20,28 +20,6 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 using testing::ScenarioFile;
-
-TEST(Metrics, WelchPValueMatchesTheStudentDistribution) {
-  // t = -1.897, nu = 5.882; two-sided p by numerical integration of Student's t density: 0.10753.
-  EXPECT_NEAR(WelchP({1, 2, 3, 4, 5}, {2, 4, 6, 8, 10}), 0.107531, 1e-5);
-  EXPECT_NEAR(WelchP({1, 2, 3}, {1, 2, 3}), 1.0, 1e-12);
-  EXPECT_LT(WelchP({1.0, 1.1, 0.9, 1.05}, {2.0, 2.1, 1.9, 2.05}), 1e-4);
-  EXPECT_EQ(WelchP({1.0}, {2.0, 3.0}), 1.0);
-}
-
-TEST(Metrics, NrmseIsRmseOverTheReferenceRange) {
-  std::vector<JointVector> ref, x;
-  for (int k = 0; k < 100; ++k) {
-    JointVector r(2), v(2);
-    r << k / 99.0 * 4.0, 1.0;  // range 4; a flat second column
-    v << r(0) + (k % 2 ? 0.2 : -0.2), 1.0;
-    ref.push_back(r);
-    x.push_back(v);
-  }
-  const JointVector n = Nrmse(x, ref, 0);
-  EXPECT_NEAR(n(0), 100.0 * 0.2 / 4.0, 1e-9);
-  EXPECT_TRUE(std::isnan(n(1)));  // undefined on a flat reference
-}
 
 TEST(ScenarioFiles, ShippedFilesLoad) {
   const ExperimentConfig fm = LoadExperiment(ScenarioFile("free_motion.yaml"));

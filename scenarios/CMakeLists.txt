@@ -12,6 +12,7 @@ add_library(s4c_scenarios
   trial.cc
   scoring.cc
   format.cc
+  progress.cc
   evaluation.cc
   door_config.cc
   door_trial.cc

@@ -191,10 +191,27 @@ ExcitationLimits LimitsOf(const std::string& arm_file, int dof) {
 
 }  // namespace
 
+namespace {
+// Typical costs on the project's 2-core machines, for the ETA only.
+constexpr double kIdentificationWallPerSimulatedSecond = 0.05;
+constexpr double kIdentificationSecondsPerEvaluation = 6e-4;  // excitation optimizer
+constexpr double kIdentificationFeasibleSeconds = 1.0;
+}  // namespace
+
 IdentificationResult RunIdentification(const IdentificationConfig& config,
-                                       const std::function<void(const std::string&)>& progress) {
+                                       const std::function<void(double, const std::string&)>& progress) {
+  // The expected share of each stage, for the progress ETA: the optimizer's budget, the
+  // simulated seconds at the sim's usual pace, and the feasible estimate.
+  const double sim_cost = kIdentificationWallPerSimulatedSecond;
+  const double optimize = std::min(config.excitation.max_seconds,
+                                   kIdentificationSecondsPerEvaluation * config.excitation.max_evaluations),
+               excite = sim_cost * config.duration,
+               fit = config.feasible ? kIdentificationFeasibleSeconds : 0.0,
+               validate = sim_cost * config.validation_duration * config.validation_trajectories;
+  const double total = optimize + excite + fit + validate;
+  double done = 0;
   auto say = [&](const std::string& s) {
-    if (progress) progress(s);
+    if (progress) progress(done / total, s);
   };
   config.processing.Validate();
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
@@ -224,9 +241,14 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
   const ExcitationLimits limits = LimitsOf(setup.arm_file, model.dof());
 
   say("optimizing the excitation (" + std::to_string(r.base.count()) + " base parameters)");
+  const auto optimize_start = std::chrono::steady_clock::now();
   r.excitation = OptimizeExcitation(regressor, r.base, limits, config.excitation, [&](int evals, double cond) {
-    say("  excitation: " + std::to_string(evals) + " evaluations, condition number " + std::to_string(cond));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - optimize_start).count();
+    done = optimize * std::min(1.0, std::max(static_cast<double>(evals) / config.excitation.max_evaluations,
+                                             seconds / config.excitation.max_seconds));
+    say("excitation: " + std::to_string(evals) + " evaluations, condition number " + std::to_string(cond));
   });
+  done = optimize;
 
   auto run = [&](const FourierTrajectory& traj, double duration) {
     sim::SceneConfig s = scene;
@@ -248,6 +270,7 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
   Eigen::MatrixXd W_b;
   Eigen::VectorXd tau;
   StackBaseRegressor(regressor, r.base, data, &W_b, &tau);
+  done += excite;
   say("estimating (OLS by QR, " + std::to_string(W_b.rows()) + " x " + std::to_string(W_b.cols()) + ")");
   const auto t0 = std::chrono::steady_clock::now();
   r.ols = SolveOls(W_b, tau);
@@ -268,7 +291,9 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
         MassMatrixNotPdFraction(model, regressor.FromStandard(r.feasible.pi), 10000, config.seed);
   }
 
+  done = optimize + excite + fit;
   for (int v = 0; v < config.validation_trajectories; ++v) {
+    if (v > 0) done += validate / config.validation_trajectories;
     say("validation trajectory " + std::to_string(v + 1) + " of " + std::to_string(config.validation_trajectories));
     const FourierTrajectory traj =
         RandomTrajectory(limits, config.excitation.harmonics, config.excitation.w_f, config.seed * 7919 + v + 1);
@@ -281,6 +306,8 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
     vr.nrmse_feasible = r.has_feasible ? TorqueNrmse(Wv, vr.tau, r.feasible.pi_b, model.dof()) : vr.nrmse_ols;
     r.validation.push_back(std::move(vr));
   }
+  done = total;
+  say("done");
   return r;
 }
 

@@ -97,9 +97,10 @@ struct IdentificationResult {
   IdentificationConfig config;
 };
 
-/// The whole experiment for one arm. `progress(stage)` reports what it is doing.
+/// The whole experiment for one arm. `progress(fraction, stage)` reports what it is doing and
+/// about how much of the work is done (0..1, by the expected time of each stage).
 IdentificationResult RunIdentification(const IdentificationConfig& config,
-                                       const std::function<void(const std::string&)>& progress = {});
+                                       const std::function<void(double, const std::string&)>& progress = {});
 
 /// The standard parameters of the simulated plant's arm that identification should find:
 /// the URDF's rigid body plus the plant's friction and armature (as far as the options carry them).

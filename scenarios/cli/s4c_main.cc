@@ -5,8 +5,10 @@
 #include <s4c/scenarios/hold_run.h>
 #include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/evaluation.h>
+#include <s4c/scenarios/format.h>
 #include <s4c/scenarios/identification_report.h>
 #include <s4c/scenarios/parameter_file.h>
+#include <s4c/scenarios/progress.h>
 #include <s4c/sim/mjcf_from_urdf.h>
 #include <s4c/sim/offscreen_renderer.h>
 
@@ -28,24 +30,6 @@ using nlohmann::json;
 
 namespace s4c::scenarios {
 namespace {
-
-json ToJson(const JointVector& v) {
-  json a = json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(v(i));
-  return a;
-}
-
-std::string Fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
-}
-
-std::string VecText(const JointVector& v, const char* format = "%.4f") {
-  std::string s;
-  for (int i = 0; i < v.size(); ++i) s += (i ? " " : "") + Fmt(format, v(i));
-  return s;
-}
 
 // --- model selection shared by the `model` commands ---------------------------------------
 
@@ -164,7 +148,7 @@ int ModelInfo(const ModelArgs& args, bool as_json) {
     const Eigen::Vector3d c = I.com();
     std::string names;
     for (const auto& l : model.links())
-      if (l.body == k && l.mass > 0) names += (names.empty() ? "" : ", ") + l.name + " " + Fmt("%.4g kg", l.mass);
+      if (l.body == k && l.mass > 0) names += (names.empty() ? "" : ", ") + l.name + " " + Num(l.mass, 4) + " kg";
     std::printf("  %d  %8.4f kg  com (%.4f, %.4f, %.4f) m  <- %s\n", k + 1, I.mass, c.x(), c.y(), c.z(),
                 names.empty() ? "massless" : names.c_str());
   }
@@ -196,11 +180,11 @@ int ModelId(const ModelArgs& args, const std::string& q_text, const std::string&
     j["model"] = model.name();
     j["urdf"] = urdf_path;
     for (const auto& jt : model.joints()) j["joints"].push_back(jt.name);
-    j["q"] = ToJson(q);
-    j["dq"] = ToJson(dq);
-    j["ddq"] = ToJson(ddq);
-    j["tau"] = ToJson(tau);
-    j["gravity_torque"] = ToJson(g);
+    j["q"] = JsonArray(q);
+    j["dq"] = JsonArray(dq);
+    j["ddq"] = JsonArray(ddq);
+    j["tau"] = JsonArray(tau);
+    j["gravity_torque"] = JsonArray(g);
     j["units"] = {{"q", "rad"}, {"dq", "rad/s"}, {"ddq", "rad/s^2"}, {"tau", "N m"}};
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -281,11 +265,9 @@ int Identify(const std::string& scene, const IdentifyArgs& a) {
     c.feasible = !a.no_feasible;
     c.processing.source = a.source;
     c.seed = a.seed;
-    const auto start = std::chrono::steady_clock::now();
-    results.push_back(RunIdentification(c, [&](const std::string& stage) {
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "[%s %6.1f s] %s\n", arm.c_str(), t, stage.c_str());
-    }));
+    Progress progress("identify " + arm);
+    results.push_back(RunIdentification(c, [&](double fraction, const std::string& stage) { progress.Update(fraction, stage); }));
+    progress.Finish();
     const std::string suffix = results.back().regressor_options.coulomb ? "_coulomb" : "";
     const std::string file = (fs::path(params_dir) / (arm + suffix + ".yaml")).string();
     WriteParameterFile(file, results.back());
@@ -314,11 +296,9 @@ int Evaluate(const std::vector<std::string>& files, const std::string& out, int 
     e.Validate();
     experiments.push_back(e);
   }
-  const EvaluationResult r = RunEvaluation(experiments, out, [](int done, int total, const std::string& label) {
-    std::fprintf(stderr, "\r  %3d/%d %-48s", done, total, label.c_str());
-    std::fflush(stderr);
-  });
-  std::fprintf(stderr, "\n");
+  Progress progress("evaluate");
+  const EvaluationResult r = RunEvaluation(experiments, out, progress.Steps());
+  progress.Finish();
   const std::string note = WriteEvaluationReport(out, r);
   if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
   std::printf("evaluated %zu experiments in %.1f s; wrote %s/report.md, metrics.json, trials/\n", experiments.size(),
@@ -334,11 +314,9 @@ int Door(const std::string& file, const std::string& out, const std::string& con
   if (duration > 0) c.duration = duration;
   if (!camera.empty()) c.render.camera = camera;
   c.Validate();
-  const DoorStudyResult r = RunDoorStudy(c, out, render, [](int done, int total, const std::string& label) {
-    std::fprintf(stderr, "\r  door %d/%d %-12s", done, total, label.c_str());
-    std::fflush(stderr);
-  });
-  std::fprintf(stderr, "\n");
+  Progress progress("door");
+  const DoorStudyResult r = RunDoorStudy(c, out, render, progress.Steps());
+  progress.Finish();
   if (!r.render_note.empty()) std::fprintf(stderr, "note: %s\n", r.render_note.c_str());
   const std::string note = WriteDoorReport(out, c, r);
   if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
@@ -352,11 +330,9 @@ int Sweep(const std::string& file, const std::string& parameter, const std::stri
   const ExperimentConfig e = LoadExperiment(ModelPath(file));
   const JointVector parsed = ParseVector(values_text, "--values");
   std::vector<double> values(parsed.data(), parsed.data() + parsed.size());
-  const auto points = RunSweep(e, controller, parameter, values, magnitude, [](int done, int total) {
-    std::fprintf(stderr, "\r  %d/%d", done, total);
-    std::fflush(stderr);
-  });
-  std::fprintf(stderr, "\n");
+  Progress progress("sweep " + parameter);
+  const auto points = RunSweep(e, controller, parameter, values, magnitude, progress.Count(parameter));
+  progress.Finish();
   std::printf("%s", WriteSweepReport(out, e, controller, parameter, points).c_str());
   return 0;
 }
@@ -536,11 +512,11 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
     recorders.emplace_back(world.arm(i).name(), world.arm(i).dof(), cycles);
   std::fprintf(stderr, "s4c run: %s, %d arms holding their home pose for %.1f s\n", scene_path.c_str(),
                world.arm_count(), duration);
+  Progress progress("run");
   const HoldRunResult result = RunHold(world, duration, &recorders, [&](double f) {
-    std::fprintf(stderr, "\r  %5.1f %%  t = %.1f s", 100 * f, world.time());
-    std::fflush(stderr);
+    progress.Update(f, "t = " + Num(world.time(), 1, 'f') + " s");
   });
-  std::fprintf(stderr, "\n");
+  progress.Finish();
   sim::WritePng((fs::path(out_dir) / "end.png").string(), renderer.Render(world.data(), args.camera));
 
   json metrics;
@@ -558,11 +534,11 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
     const auto& name = world.arm(i).name();
     const std::string csv = (fs::path(out_dir) / (name + ".csv")).string();
     recorders[i].WriteCsv(csv);
-    metrics["arms"][name]["max_hold_error_rad"] = ToJson(result.max_error[i]);
+    metrics["arms"][name]["max_hold_error_rad"] = JsonArray(result.max_error[i]);
     metrics["arms"][name]["log"] = name + ".csv";
     const bool ok = result.max_error[i].maxCoeff() < 1e-3;
     all_ok = all_ok && ok;
-    table += "| " + name + " | " + VecText(result.max_error[i] * 1e3, "%.3f") + " | " + (ok ? "yes" : "**no**") + " |\n";
+    table += "| " + name + " | " + Nums(result.max_error[i] * 1e3, 3, 'f') + " | " + (ok ? "yes" : "**no**") + " |\n";
   }
   std::ofstream(fs::path(out_dir) / "metrics.json") << metrics.dump(2) << "\n";
   std::ofstream report(fs::path(out_dir) / "report.md");
@@ -573,8 +549,8 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
             "encoder and torque quantization, torque noise).\n\n"
          << "| arm | max hold error per joint [mrad] | within 1 mrad |\n|---|---|---|\n"
          << table << "\n"
-         << "Simulated " << result.simulated_seconds << " s in " << Fmt("%.3f", result.wall_seconds)
-         << " s wall (" << Fmt("%.0f", result.simulated_seconds / result.wall_seconds)
+         << "Simulated " << result.simulated_seconds << " s in " << Num(result.wall_seconds, 3, 'f')
+         << " s wall (" << Num(result.simulated_seconds / result.wall_seconds, 0, 'f')
          << "x real time), " << world.substeps() << " physics substeps per 2 ms control period, "
          << result.faults << " faults, " << result.warnings << " MuJoCo warnings.\n\n"
          << "![start](start.png) ![end](end.png)\n\n"

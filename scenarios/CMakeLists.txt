@@ -13,11 +13,13 @@ add_library(s4c_scenarios
   scoring.cc
   format.cc
   progress.cc
+  claims.cc
   evaluation.cc
   door_config.cc
   door_trial.cc
   door_scoring.cc
   door_report.cc
+  reproduce.cc
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios

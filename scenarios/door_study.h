@@ -14,10 +14,14 @@
 // Scoring uses the sim's truth: contacts per link (upper arm, forearm, end effector), the exact
 // contact torques on the follower, the hand's force on the leader.
 
+#include <s4c/scenarios/claims.h>
 #include <s4c/scenarios/experiments.h>
 #include <s4c/sim/door.h>
 
+#include <nlohmann/json.hpp>
+
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -134,9 +138,18 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
 
 DoorMetrics ScoreDoor(const DoorStudyConfig& config, const DoorLog& log);
 
+/// A key frame written by a door run.
+struct KeyFrame {
+  std::string controller;
+  std::string event;  ///< approach, handle, contact, open, end; "<event> (<camera>)" for more cameras
+  std::string file;   ///< relative to the output folder
+};
+
 struct DoorStudyResult {
   std::vector<DoorMetrics> metrics;
-  std::vector<std::string> key_frame_files;  ///< relative to the output folder
+  bool render = false;                       ///< whether this run rendered (key frames, videos)
+  std::vector<KeyFrame> key_frames;          ///< written by this run
+  std::map<std::string, std::string> videos; ///< controller -> MP4 written by this run (relative)
   std::string render_note;                   ///< e.g. "ffmpeg not found: PNG key frames only"
   std::string door;                          ///< the door as simulated (sim::Door::Describe())
   double wall_seconds = 0;
@@ -147,8 +160,23 @@ struct DoorStudyResult {
 DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& out, bool render,
                              const std::function<void(int, int, const std::string&)>& progress = {});
 
-/// report.md (scene, operator, per-phase tables, task outcome, figures, key frames), metrics.json
-/// and the figures (matplotlib) in `out`. Returns a note about the plots (empty when drawn).
+/// A run's body contact: forearm or upper arm in contact for at least this long [s] (a touch, not a graze).
+constexpr double kBodyContactMinTime = 0.5;
+
+/// metrics.json of the door study: the study's settings, per controller the metrics, and what
+/// this run rendered.
+nlohmann::json DoorStudyMetrics(const DoorStudyConfig& config, const DoorStudyResult& result);
+
+/// The task-outcome table (per controller: unlatch and open times, peak forces, work, contact
+/// times, faults) from DoorStudyMetrics.
+std::string DoorOutcomeMarkdown(const nlohmann::json& metrics);
+
+/// report.md of the door study, rendered from its metrics.json alone (with the paper's door
+/// claims). `plots`: whether the figures were drawn.
+std::string DoorReport(const nlohmann::json& metrics, const PaperClaims& paper, bool plots);
+
+/// metrics.json, the figures (matplotlib) and report.md (scene, operator, per-phase tables, task
+/// outcome, figures, key frames) in `out`. Returns a note about the plots (empty when drawn).
 std::string WriteDoorReport(const std::string& out, const DoorStudyConfig& config, const DoorStudyResult& result);
 
 }  // namespace s4c::scenarios

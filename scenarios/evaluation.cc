@@ -1,15 +1,13 @@
 #include <s4c/scenarios/evaluation.h>
 
 #include <s4c/scenarios/config.h>
-
-#include <nlohmann/json.hpp>
+#include <s4c/scenarios/format.h>
+#include <s4c/scenarios/settings.h>
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 namespace s4c::scenarios {
@@ -25,6 +23,7 @@ EvaluationResult RunEvaluation(const std::vector<ExperimentConfig>& experiments,
   const auto start = std::chrono::steady_clock::now();
   for (const auto& e : experiments) {
     r.trials.emplace_back();
+    r.end_frames.emplace_back();
     const fs::path dir = fs::path(out) / "trials" / e.name;
     if (!out.empty()) fs::create_directories(dir);
     for (const auto& c : e.controllers)
@@ -32,7 +31,9 @@ EvaluationResult RunEvaluation(const std::vector<ExperimentConfig>& experiments,
         for (int t = 0; t < e.trials; ++t) {
           // The first trial of each controller is rendered at its end, from the scenario's camera.
           const std::string png = !out.empty() && m == 0 && t == 0 ? (dir / (c + "_end.png")).string() : "";
+          if (!png.empty()) fs::remove(png);  // so that only this run's frame is reported
           const TrialLog log = RunTrial(e, c, m, t, png);
+          if (!png.empty() && fs::exists(png)) r.end_frames.back()[c] = fs::relative(png, out).string();
           TrialMetrics metrics = Score(e, log);
           metrics.controller = c;
           metrics.magnitude = m;
@@ -48,12 +49,6 @@ EvaluationResult RunEvaluation(const std::vector<ExperimentConfig>& experiments,
 }
 
 namespace {
-
-json ToJson(const JointVector& v) {
-  json a = json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(std::isfinite(v(i)) ? json(v(i)) : json(nullptr));
-  return a;
-}
 
 struct Metric {
   const char* key;
@@ -76,208 +71,182 @@ const std::vector<Metric>& Metrics(ExperimentKind kind) {
   return kind == ExperimentKind::kFreeMotion ? free_motion : hard_contact;
 }
 
+// One metric at one joint over the trials of a controller (undefined values included: Summarize
+// and WelchP leave them out).
 std::vector<double> Values(const std::vector<TrialMetrics>& trials, const std::string& controller, JointVector TrialMetrics::*f,
                            int joint) {
   std::vector<double> v;
   for (const auto& t : trials)
-    if (t.controller == controller && (t.*f).size() > joint && std::isfinite((t.*f)(joint))) v.push_back((t.*f)(joint));
+    if (t.controller == controller && (t.*f).size() > joint) v.push_back((t.*f)(joint));
   return v;
 }
 
-// The one summary of scoring.h.
-void MeanAndStd(const std::vector<double>& v, double* m, double* s) {
-  const MeanStd summary = Summarize(v);
-  *m = summary.mean;
-  *s = summary.std;
+std::vector<std::string> Order(const json& j) {
+  std::vector<std::string> v;
+  for (const auto& s : j.value("order", json::array())) v.push_back(s.get<std::string>());
+  return v;
 }
 
-std::string F(double v) {
-  char b[32];
-  if (!std::isfinite(v)) return "n/a";
-  std::snprintf(b, sizeof(b), std::fabs(v) >= 100 ? "%.0f" : "%.3g", v);
-  return b;
+std::vector<std::string> Controllers(const json& experiment) {
+  std::vector<std::string> v;
+  for (const auto& s : experiment["settings"].value("controllers", json::array())) v.push_back(s.get<std::string>());
+  return v;
+}
+
+std::string MeanStdCell(const json& summary, size_t joint) {
+  return Num(JsonDouble(summary.value("mean", json()), joint)) + " (" + Num(JsonDouble(summary.value("std", json()), joint)) + ")";
 }
 
 }  // namespace
 
-std::string WriteEvaluationReport(const std::string& out, const EvaluationResult& r) {
-  fs::create_directories(out);
+json EvaluationMetrics(const EvaluationResult& r) {
   json j;
   j["wall_seconds"] = r.wall_seconds;
-  std::ostringstream md;
-  md << "# Transparency evaluation\n\n"
-     << "Every controller on every trial of the scenario files, scored with the metric definitions of "
-        "evaluation.md. Cells: mean (std) over magnitudes x trials; `*` marks a difference from 4c-DC with "
-        "p < 0.05 (Welch's t-test). Joints 2 and 4 are the paper's headline joints. Faulted trials are counted; "
-        "their metrics describe a run whose supervisor stopped the arm.\n\n";
+  j["order"] = json::array();
   for (size_t e = 0; e < r.experiments.size(); ++e) {
     const ExperimentConfig& ex = r.experiments[e];
     const auto& trials = r.trials[e];
+    j["order"].push_back(ex.name);
     json& je = j["experiments"][ex.name];
     je["file"] = ex.file;
+    je["settings"] = SettingsJson(ex);
+    je["end_frames"] = e < r.end_frames.size() ? json(r.end_frames[e]) : json::object();
     for (const auto& t : trials) {
       json jt = {{"controller", t.controller}, {"magnitude", t.magnitude}, {"trial", t.trial}, {"faults", t.faults}};
-      for (const Metric& m : Metrics(ex.kind)) jt[m.key] = ToJson(t.*m.field);
+      for (const Metric& m : Metrics(ex.kind)) jt[m.key] = JsonArray(t.*m.field);
       if (ex.kind == ExperimentKind::kHardContact) jt["scale_mean_newton"] = t.scale_mean_newton;
+      jt["stable"] = t.stable();
+      jt["passive"] = Passive(t);
+      jt["min_energy"] = t.min_energy;
+      jt["max_position_error"] = t.max_position_error;
+      if (!t.fault_description.empty()) jt["fault_description"] = t.fault_description;
+      jt["csv"] = "trials/" + ex.name + "/" + t.controller + "_m" + std::to_string(t.magnitude) + "_t" +
+                  std::to_string(t.trial) + ".csv";
       je["trials"].push_back(jt);
     }
-    md << "## " << ex.name << " (`" << ex.file << "`)\n\n"
-       << ex.magnitudes() << " magnitudes x " << ex.trials << " trials of " << ex.duration << " s per controller; Cf = "
-       << ex.force_gain << ", alpha = " << ex.acceleration_scale << ".\n\n";
-    // Faults per controller.
-    md << "| controller | trials with a fault |\n|---|---|\n";
-    for (const auto& c : ex.controllers) {
-      int n = 0, f = 0;
-      for (const auto& t : trials)
-        if (t.controller == c) {
-          ++n;
-          f += t.faults > 0;
+    for (const Metric& m : Metrics(ex.kind)) {
+      je["metrics"].push_back(m.key);
+      je["metric_info"][m.key] = {{"title", m.title}, {"unit", m.unit}, {"ideal", m.ideal}};
+      for (const auto& c : ex.controllers) {
+        json& jm = je["summary"][m.key][c];
+        for (int joint = 0; joint < kMaxDof; ++joint) {
+          const std::vector<double> v = Values(trials, c, m.field, joint);
+          if (v.empty()) break;
+          const MeanStd s = Summarize(v);
+          jm["mean"].push_back(JsonNumber(s.mean));
+          jm["std"].push_back(JsonNumber(s.std));
+          jm["n"].push_back(s.n);
+          jm["p_vs_4c_dc"].push_back(JsonNumber(WelchP(v, Values(trials, "4c-DC", m.field, joint))));
+          for (const auto& o : ex.controllers)
+            if (o != c) jm["p"][o].push_back(JsonNumber(WelchP(v, Values(trials, o, m.field, joint))));
         }
+      }
+    }
+  }
+  return j;
+}
+
+std::string EvaluationReport(const json& j, const PaperClaims& paper, bool plots) {
+  std::ostringstream md;
+  md << "# Transparency evaluation\n\n"
+     << "Every controller on every trial of the scenario files, scored with the metric definitions of "
+        "evaluation.md, rendered from `metrics.json`. Cells: mean (std) over magnitudes x trials; `*` marks a "
+        "difference from 4c-DC with p < 0.05 (Welch's t-test). Joints 2 and 4 are the paper's headline joints. "
+        "Faulted trials are counted; their metrics describe a run whose supervisor stopped the arm.\n\n";
+  std::string first_hard_contact, first_free_motion;
+  for (const std::string& name : Order(j)) {
+    const json& e = j["experiments"][name];
+    const json& s = e["settings"];
+    const std::vector<std::string> controllers = Controllers(e);
+    const bool free_motion = s.value("kind", "") == "free_motion";
+    if (free_motion && first_free_motion.empty()) first_free_motion = name;
+    if (!free_motion && first_hard_contact.empty()) first_hard_contact = name;
+    md << "## " << name << " (`" << e.value("file", "") << "`)\n\n"
+       << s.value("magnitudes", 0) << " magnitudes x " << s.value("trials", 0) << " trials of "
+       << Num(JsonDouble(s, "duration")) << " s per controller; Cf = " << Num(JsonDouble(s, "force_gain"))
+       << ", alpha = " << Num(JsonDouble(s, "acceleration_scale")) << ", Cp: kp =";
+    for (const auto& kp : s["position_gains"]["kp"]) md << " " << Num(JsonDouble(kp));
+    md << " N m/rad.\n\n| controller | trials with a fault |\n|---|---|\n";
+    for (const auto& c : controllers) {
+      int n = 0, f = 0;
+      for (const auto& t : e["trials"])
+        if (t.value("controller", "") == c) ++n, f += t.value("faults", 0) > 0;
       md << "| " << c << " | " << f << " of " << n << " |\n";
     }
     md << "\n";
-    for (const auto& c : ex.controllers)
-      for (const auto& t : trials)
-        if (t.controller == c && !t.fault_description.empty()) {
-          md << "- first fault of " << c << " (magnitude " << t.magnitude << ", trial " << t.trial
-             << "): " << t.fault_description << "\n";
+    for (const auto& c : controllers)
+      for (const auto& t : e["trials"])
+        if (t.value("controller", "") == c && t.contains("fault_description")) {
+          md << "- first fault of " << c << " (magnitude " << t.value("magnitude", 0) << ", trial " << t.value("trial", 0)
+             << "): " << t["fault_description"].get<std::string>() << "\n";
           break;
         }
     md << "\n";
-    md << "Last frame of each controller's first trial (camera `" << ex.camera << "`):\n\n";
-    for (const auto& c : ex.controllers) md << "![" << c << "](trials/" << ex.name << "/" << c << "_end.png) ";
-    md << "\n\n";
-    for (const Metric& m : Metrics(ex.kind)) {
-      md << "### " << m.title << " [" << m.unit << "], ideal " << m.ideal << "\n\n| controller | J1 | J2 | J3 | J4 |\n|---|---|---|---|---|\n";
-      for (const auto& c : ex.controllers) {
+    const json& frames = e.value("end_frames", json::object());
+    if (!frames.empty()) {
+      md << "Last frame of each controller's first trial (camera `" << s.value("camera", "") << "`):\n\n";
+      for (const auto& c : controllers)
+        if (frames.contains(c)) md << "![" << c << "](" << frames[c].get<std::string>() << ") ";
+      md << "\n\n";
+    }
+    for (const auto& key_json : e.value("metrics", json::array())) {
+      const std::string key = key_json.get<std::string>();
+      const json& per_controller = e["summary"][key];
+      const json& mi = e["metric_info"].value(key, json::object());
+      md << "### " << mi.value("title", key) << " [" << mi.value("unit", "") << "], ideal " << mi.value("ideal", "")
+         << "\n\n| controller | J1 | J2 | J3 | J4 |\n|---|---|---|---|---|\n";
+      for (const auto& c : controllers) {
+        if (!per_controller.contains(c)) continue;
+        const json& sc = per_controller[c];
         md << "| " << c << " |";
-        json& jm = je["summary"][m.key][c];
-        for (int joint = 0; joint < 4; ++joint) {
-          const std::vector<double> v = Values(trials, c, m.field, joint);
-          double mean, std;
-          MeanAndStd(v, &mean, &std);
-          const double p = c == "4c-DC" ? 1.0 : WelchP(v, Values(trials, "4c-DC", m.field, joint));
-          md << " " << F(mean) << " (" << F(std) << ")" << (p < 0.05 ? " *" : "") << " |";
-          jm["mean"].push_back(std::isfinite(mean) ? json(mean) : json(nullptr));
-          jm["std"].push_back(std);
-          jm["p_vs_4c_dc"].push_back(p);
+        for (size_t joint = 0; joint < sc.value("mean", json::array()).size(); ++joint) {
+          const double p = JsonDouble(sc.value("p_vs_4c_dc", json()), joint);
+          md << " " << MeanStdCell(sc, joint) << (c != "4c-DC" && p < kSignificance ? " *" : "") << " |";
         }
         md << "\n";
       }
       md << "\n";
-      if (std::string(m.key).find("estimation") == std::string::npos)
-        md << "![" << m.key << "](" << ex.name << "_" << m.key << ".png)\n\n";
+      if (plots && key.find("estimation") == std::string::npos) md << "![" << key << "](" << name << "_" << key << ".png)\n\n";
     }
   }
-  // The paper's Table III and its claims, where both experiments ran: Table III from the first
-  // free-motion file, the free-motion claims checked on every free-motion file (the paper's Cf
-  // and the sim's stable one), the hard-contact claims on the first hard-contact file.
-  std::vector<size_t> free_motion;
-  const ExperimentConfig* hc = nullptr;
-  const std::vector<TrialMetrics>* hct = nullptr;
-  for (size_t e = 0; e < r.experiments.size(); ++e) {
-    if (r.experiments[e].kind == ExperimentKind::kFreeMotion) free_motion.push_back(e);
-    if (r.experiments[e].kind == ExperimentKind::kHardContact && !hc) hc = &r.experiments[e], hct = &r.trials[e];
-  }
-  if (!free_motion.empty() && hc) {
-    const ExperimentConfig* fm = &r.experiments[free_motion[0]];
-    const std::vector<TrialMetrics>* fmt = &r.trials[free_motion[0]];
-    auto mean = [](const std::vector<TrialMetrics>& t, const std::string& c, JointVector TrialMetrics::*f, int joint) {
-      double m, s;
-      MeanAndStd(Values(t, c, f, joint), &m, &s);
-      return m;
-    };
-    auto cell = [&](const std::vector<TrialMetrics>& t, const std::string& c, JointVector TrialMetrics::*f, int joint) {
-      double m, s;
-      MeanAndStd(Values(t, c, f, joint), &m, &s);
-      return F(m) + " (" + F(s) + ")";
-    };
+  // Table III: both arms from the first hard-contact experiment, as the paper.
+  if (!first_hard_contact.empty()) {
+    const json& hc = j["experiments"][first_hard_contact];
     md << "## Table III: external-torque estimation NRMSE, mean (std) %\n\n"
-       << "Both arms from hard contact (`" << hc->name << "`), as the paper: the leader's truth is the weight's force "
-          "mapped by J^T, the follower's the exact contact torques.\n\n| controller | leader J2 | leader J4 | follower J2 | "
-          "follower J4 |\n|---|---|---|---|---|\n";
-    for (const auto& c : hc->controllers)
-      md << "| " << c << " | " << cell(*hct, c, &TrialMetrics::estimation_nrmse_leader, 1) << " | "
-         << cell(*hct, c, &TrialMetrics::estimation_nrmse_leader, 3) << " | "
-         << cell(*hct, c, &TrialMetrics::estimation_nrmse_follower, 1) << " | "
-         << cell(*hct, c, &TrialMetrics::estimation_nrmse_follower, 3) << " |\n";
-    md << "\nThe weight is hung on over " << F(hc->load_time) << " s; the leader's error is mostly the stiction that "
-          "holds part of it while the arm is still, and the follower's landing on the scale. At J1 and J3 the weight "
-          "puts almost no torque, so an error normalized by the truth's range says little there.\n"
-       << "In free motion (`" << fm->name << "`) the leader's J2 estimate of the operator's torque is off by "
-       << cell(*fmt, "2c-GC", &TrialMetrics::estimation_nrmse_leader, 1)
-       << " % under 2c-GC: it carries the (1 - alpha) M ddq that the model is not fed.\n";
-    md << "\nThe paper reports mostly 1-13 %.\n\n## The paper's findings, checked (joint 2)\n\n"
-       << "A free-motion finding is checked on each free-motion file; `p` is Welch's test of 4c-DC against "
-          "the runner-up.\n\n| finding | data | sim | agrees |\n|---|---|---|---|\n";
-    auto claim = [&](const std::string& text, const std::string& data, bool ok, const std::string& numbers) {
-      md << "| " << text << " | " << data << " | " << numbers << " | " << (ok ? "yes" : "**no**") << " |\n";
-    };
-    const auto track = &TrialMetrics::tracking_nrmse;
-    const auto imp = &TrialMetrics::leader_impedance;
-    const auto z11 = &TrialMetrics::z11;
-    const auto force = &TrialMetrics::force_tracking_nrmse;
-    auto m = [&](const std::vector<TrialMetrics>& t, const std::string& c, JointVector TrialMetrics::*f) { return mean(t, c, f, 1); };
-    auto faults = [](const std::vector<TrialMetrics>& t, const std::string& c) {
-      int n = 0;
-      for (const auto& x : t) n += x.controller == c && x.faults > 0;
-      return n;
-    };
-    // 4c-DC against every other controller of `t`: best (lowest, or highest with `highest`)
-    // and the p-value against the runner-up.
-    auto best = [&](const std::vector<TrialMetrics>& t, const std::vector<std::string>& controllers,
-                    JointVector TrialMetrics::*f, bool highest) {
-      const double own = m(t, "4c-DC", f);
-      bool ok = faults(t, "4c-DC") == 0;
-      std::string runner;
-      double runner_value = std::nan("");
-      for (const auto& c : controllers) {
-        if (c == "4c-DC") continue;
-        const double v = m(t, c, f);
-        if (std::isnan(runner_value) || (highest ? v > runner_value : v < runner_value)) runner = c, runner_value = v;
-        ok = ok && (highest ? own >= 0.98 * v : own < v);
-      }
-      const double p = runner.empty() ? 1.0 : WelchP(Values(t, "4c-DC", f, 1), Values(t, runner, f, 1));
-      std::string numbers = F(own) + "; next " + runner + " " + F(runner_value) + ", p = " + F(p);
-      if (faults(t, "4c-DC") > 0) numbers += "; 4c-DC faulted in " + std::to_string(faults(t, "4c-DC")) + " trials";
-      return std::make_pair(ok, numbers);
-    };
-    for (size_t e : free_motion) {
-      const auto& t = r.trials[e];
-      const ExperimentConfig& x = r.experiments[e];
-      const std::string data = x.name + " (Cf " + F(x.force_gain) + ")";
-      claim("2c-DC tracks better than 2c-GC in free motion", data, m(t, "2c-DC", track) < m(t, "2c-GC", track),
-            F(m(t, "2c-DC", track)) + " vs " + F(m(t, "2c-GC", track)) + " %");
-      claim("2c-DC has lower leader impedance than 2c-GC", data, m(t, "2c-DC", imp) < m(t, "2c-GC", imp),
-            F(m(t, "2c-DC", imp)) + " vs " + F(m(t, "2c-GC", imp)) + " N m/rad");
-      claim("4c-GC tracks better than 2c-GC in free motion", data, m(t, "4c-GC", track) < m(t, "2c-GC", track),
-            F(m(t, "4c-GC", track)) + " vs " + F(m(t, "2c-GC", track)) + " %");
-      const auto bt = best(t, x.controllers, track, false);
-      claim("4c-DC tracks best in free motion", data, bt.first, bt.second + " (%)");
-      const auto bi = best(t, x.controllers, imp, false);
-      claim("4c-DC has the lowest leader impedance", data, bi.first, bi.second + " (N m/rad)");
-      claim("FF lowers the leader impedance", data, m(t, "2c-GC-FF", imp) < m(t, "2c-GC", imp),
-            F(m(t, "2c-GC-FF", imp)) + " vs " + F(m(t, "2c-GC", imp)));
-      claim("LFB lowers the leader impedance", data, m(t, "2c-GC-LFB", imp) < m(t, "2c-GC", imp),
-            F(m(t, "2c-GC-LFB", imp)) + " vs " + F(m(t, "2c-GC", imp)));
+       << "Both arms from hard contact (`" << first_hard_contact << "`), as the paper: the leader's truth is the "
+          "weight's force mapped by J^T, the follower's the exact contact torques.\n\n"
+       << TableThreeMarkdown(paper, hc) << "\n"
+       << "The weight is hung on over " << Num(JsonDouble(hc["settings"], "load_time"))
+       << " s; the leader's error is mostly the stiction that holds part of it while the arm is still, and the "
+          "follower's landing on the scale. At J1 and J3 the weight puts almost no torque, so an error normalized by "
+          "the truth's range says little there.\n";
+    if (!first_free_motion.empty()) {
+      const json& s = j["experiments"][first_free_motion]["summary"]["estimation_nrmse_leader"].value("2c-GC", json::object());
+      if (!s.empty())
+        md << "In free motion (`" << first_free_motion << "`) the leader's J2 estimate of the operator's torque is off by "
+           << MeanStdCell(s, 1) << " % under 2c-GC: it carries the (1 - alpha) M ddq that the model is not fed.\n";
     }
-    const std::string data = hc->name + " (Cf " + F(hc->force_gain) + ")";
-    claim("4c-GC has a much higher Z11 than 2c-GC", data, m(*hct, "4c-GC", z11) > 1.5 * m(*hct, "2c-GC", z11),
-          F(m(*hct, "4c-GC", z11)) + " vs " + F(m(*hct, "2c-GC", z11)) + " N m/rad");
-    claim("force feedback roughly doubles Z11 (Cp / (1 - Cf))", data,
-          std::fabs(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11) - 1.0 / (1.0 - hc->force_gain)) < 0.25,
-          "ratio " + F(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11)) + ", Cp / (1 - Cf) gives " + F(1.0 / (1.0 - hc->force_gain)));
-    const auto bz = best(*hct, hc->controllers, z11, true);
-    claim("4c-DC has the highest Z11", data, bz.first, bz.second + " (N m/rad)");
-    claim("FF degrades Z11 and force tracking in hard contact", data,
-          m(*hct, "2c-GC-FF", z11) < m(*hct, "2c-GC", z11) && m(*hct, "2c-GC-FF", force) > m(*hct, "2c-GC", force),
-          "Z11 " + F(m(*hct, "2c-GC-FF", z11)) + ", force " + F(m(*hct, "2c-GC-FF", force)) + " %");
-    md << "\nWhere the sim differs, `docs/teleoperation.md` gives the evidence and the mechanism.\n\n";
+    md << "\n";
   }
-  md << "Wall time of the whole evaluation: " << F(r.wall_seconds) << " s.\n";
+  ResultsData data;
+  data.evaluate = j;
+  md << "## The paper's claims, checked\n\n"
+     << "From `" << fs::path(paper.file).filename().string() << "`: a claim agrees only when its direction holds at "
+        "every joint named and, where the paper claims p < 0.05, the sim's Welch p < 0.05 too. Free-motion claims are "
+        "checked on each free-motion experiment.\n\n"
+     << ClaimsMarkdown(ClaimsJson(CheckClaims(paper, data)), {"evaluate"}, false)
+     << "\nWhere the sim differs, `docs/teleoperation.md` gives the evidence and the mechanism.\n\n";
+  md << "Wall time of the whole evaluation: " << Num(JsonDouble(j, "wall_seconds")) << " s.\n";
+  return md.str();
+}
+
+std::string WriteEvaluationReport(const std::string& out, const EvaluationResult& r) {
+  fs::create_directories(out);
+  const json j = EvaluationMetrics(r);
   std::ofstream(fs::path(out) / "metrics.json") << j.dump(1) << "\n";
-  std::ofstream(fs::path(out) / "report.md") << md.str();
-  return RunPlotScript("plot_evaluation.py", {(fs::path(out) / "metrics.json").string(), out});
+  const std::string note = RunPlotScript("plot_evaluation.py", {(fs::path(out) / "metrics.json").string(), out});
+  std::ofstream(fs::path(out) / "report.md") << EvaluationReport(j, LoadPaperClaims(), note.empty());
+  return note;
 }
 
 std::vector<SweepPoint> RunSweep(const ExperimentConfig& experiment, const std::string& controller,
@@ -290,7 +259,10 @@ std::vector<SweepPoint> RunSweep(const ExperimentConfig& experiment, const std::
   std::vector<SweepPoint> points;
   for (size_t i = 0; i < values.size(); ++i) {
     ExperimentConfig e = experiment;
-    (parameter == "cf" ? e.force_gain : e.acceleration_scale) = values[i];
+    if (parameter == "cf")
+      SetForceGain(&e, values[i]);
+    else
+      SetAccelerationScale(&e, values[i]);
     e.Validate();
     SweepPoint p;
     p.value = values[i];
@@ -302,46 +274,109 @@ std::vector<SweepPoint> RunSweep(const ExperimentConfig& experiment, const std::
   return points;
 }
 
+json SweepMetrics(const ExperimentConfig& e, const std::string& controller, const std::string& parameter, int magnitude,
+                  const std::vector<SweepPoint>& points) {
+  json j;
+  j["scenario"] = e.file;
+  j["experiment"] = e.name;
+  j["controller"] = controller;
+  j["parameter"] = parameter;
+  j["label"] = parameter == "cf" ? "Cf" : "alpha";
+  j["magnitude"] = magnitude;
+  j["settings"] = SettingsJson(e);
+  j["passivity_tolerance"] = kPassivityTolerance;
+  j["points"] = json::array();
+  const JointVector& kp = PositionGains(e).kp;
+  for (const auto& p : points) {
+    const TrialMetrics& m = p.metrics;
+    json jp = {{"value", p.value},         {"stable", m.stable()},
+               {"passive", Passive(m)},    {"faults", m.faults},
+               {"min_energy", m.min_energy}, {"max_position_error", m.max_position_error},
+               {"z11", JsonArray(m.z11)}};
+    if (parameter == "cf") {
+      // Z11 of a transparent system in hard contact: Cp / (1 - Cf), with Cp the static
+      // stiffness of the configured position loop.
+      JointVector expected(kp.size());
+      for (int k = 0; k < kp.size(); ++k) expected(k) = p.value < 1 ? kp(k) / (1 - p.value) : std::nan("");
+      jp["cp_over_one_minus_cf"] = JsonArray(expected);
+    }
+    j["points"].push_back(jp);
+  }
+  return j;
+}
+
+std::string SweepReport(const json& s, bool plot) {
+  std::ostringstream md;
+  const std::string label = s.value("label", "");
+  const bool cf = s.value("parameter", "") == "cf";
+  const double tolerance = JsonDouble(s, "passivity_tolerance");
+  md << "## Sweep of " << label << ": " << s.value("controller", "") << " on " << s.value("experiment", "") << " (magnitude "
+     << s.value("magnitude", 0) << ", trial 0)\n\n"
+     << "Stable: no supervisor fault and |q_l - q_f| < 0.5 rad. Passive: the energy the two-port absorbed, "
+        "integral(tau_h dq_l - tau_e dq_f) dt with the true torques, never drops below -"
+     << Num(tolerance) << " J." << (cf ? " Cp: the configured kp at J2." : "") << "\n\n"
+     << "| " << label << " | stable | passive | min energy [J] | Z11 J2 [N m/rad] |" << (cf ? " Cp/(1-Cf) J2 |" : "")
+     << "\n|---|---|---|---|---|" << (cf ? "---|" : "") << "\n";
+  double first_unstable = std::nan(""), first_active = std::nan("");
+  for (const auto& p : s["points"]) {
+    const double value = JsonDouble(p, "value");
+    const bool stable = p.value("stable", false), passive = p.value("passive", false);
+    if (!stable && std::isnan(first_unstable)) first_unstable = value;
+    if (!passive && std::isnan(first_active)) first_active = value;
+    md << "| " << Num(value) << " | " << (stable ? "yes" : "**no**") << " | " << (passive ? "yes" : "**no**") << " | "
+       << Num(JsonDouble(p, "min_energy")) << " | " << Num(JsonDouble(p.value("z11", json()), 1)) << " |";
+    if (cf) {
+      const double expected = JsonDouble(p.value("cp_over_one_minus_cf", json()), 1);
+      md << " " << (std::isfinite(expected) ? Num(expected) : "inf") << " |";
+    }
+    md << "\n";
+  }
+  md << "\nFirst unstable value: " << (std::isnan(first_unstable) ? "none in the range" : Num(first_unstable))
+     << "; first non-passive value: " << (std::isnan(first_active) ? "none in the range" : Num(first_active)) << ".\n";
+  if (plot) md << "\n![sweep](sweep_" << s.value("parameter", "") << ".png)\n";
+  return md.str();
+}
+
 std::string WriteSweepReport(const std::string& out, const ExperimentConfig& e, const std::string& controller,
-                             const std::string& parameter, const std::vector<SweepPoint>& points) {
+                             const std::string& parameter, const std::vector<SweepPoint>& points, int magnitude) {
   fs::create_directories(out);
+  const json s = SweepMetrics(e, controller, parameter, magnitude, points);
   const std::string base = (fs::path(out) / ("sweep_" + parameter)).string();
   {
+    // The plot's input, from the metrics.
     std::ofstream csv(base + ".csv");
+    const int dof = static_cast<int>(PositionGains(e).kp.size());
     csv << parameter << ",stable,faults,max_position_error_rad,min_energy_J";
-    for (int j = 1; j <= 4; ++j) csv << ",z11_" << j;
+    for (int j = 1; j <= dof; ++j) csv << ",z11_" << j;
+    if (parameter == "cf")
+      for (int j = 1; j <= dof; ++j) csv << ",cp_over_one_minus_cf_" << j;
     csv << "\n";
-    for (const auto& p : points) {
-      const auto& m = p.metrics;
-      csv << p.value << "," << m.stable() << "," << m.faults << "," << m.max_position_error << "," << m.min_energy;
-      for (int j = 0; j < 4; ++j) csv << "," << (m.z11.size() > j ? m.z11(j) : std::nan(""));
+    for (const auto& p : s["points"]) {
+      csv << JsonDouble(p, "value") << "," << p.value("stable", false) << "," << p.value("faults", 0) << ","
+          << JsonDouble(p, "max_position_error") << "," << JsonDouble(p, "min_energy");
+      for (int j = 0; j < dof; ++j) csv << "," << JsonDouble(p["z11"], static_cast<size_t>(j));
+      if (parameter == "cf")
+        for (int j = 0; j < dof; ++j) csv << "," << JsonDouble(p["cp_over_one_minus_cf"], static_cast<size_t>(j));
       csv << "\n";
     }
   }
-  std::ostringstream md;
-  const char* label = parameter == "cf" ? "Cf" : "alpha";
-  md << "## Sweep of " << label << ": " << controller << " on " << e.name << " (magnitude 0, trial 0)\n\n"
-     << "Stable: no supervisor fault and |q_l - q_f| < 0.5 rad. Passive: the energy the two-port absorbed, "
-        "integral(tau_h dq_l - tau_e dq_f) dt with the true torques, never drops below -0.05 J.\n\n"
-     << "| " << label << " | stable | passive | min energy [J] | Z11 J2 [N m/rad] |"
-     << (parameter == "cf" ? " Cp/(1-Cf) |" : "") << "\n|---|---|---|---|---|" << (parameter == "cf" ? "---|" : "") << "\n";
-  double first_unstable = std::nan(""), first_active = std::nan("");
-  for (const auto& p : points) {
-    const auto& m = p.metrics;
-    const bool passive = m.min_energy > -0.05;
-    if (!m.stable() && std::isnan(first_unstable)) first_unstable = p.value;
-    if (!passive && std::isnan(first_active)) first_active = p.value;
-    md << "| " << F(p.value) << " | " << (m.stable() ? "yes" : "**no**") << " | " << (passive ? "yes" : "**no**") << " | "
-       << F(m.min_energy) << " | " << (m.z11.size() > 1 ? F(m.z11(1)) : "n/a") << " |";
-    if (parameter == "cf") md << " " << (p.value < 1 ? F(1000.0 / (1 - p.value)) : "inf") << " |";
-    md << "\n";
+  // metrics.json of the sweep folder holds every parameter swept into it.
+  const fs::path metrics_file = fs::path(out) / "metrics.json";
+  json all;
+  if (fs::exists(metrics_file)) {
+    try {
+      all = json::parse(std::ifstream(metrics_file));
+    } catch (const json::exception&) {
+      all = json();
+    }
+    if (!all.is_object() || !all.contains("sweeps")) all = json();
   }
-  md << "\nFirst unstable value: " << (std::isnan(first_unstable) ? "none in the range" : F(first_unstable))
-     << "; first non-passive value: " << (std::isnan(first_active) ? "none in the range" : F(first_active)) << ".\n";
-  if (RunPlotScript("plot_sweep.py", {base + ".csv", base + ".png"}).empty())
-    md << "\n![sweep](" << fs::path(base).filename().string() << ".png)\n";
-  std::ofstream(base + ".md") << md.str();
-  return md.str();
+  all["sweeps"][parameter] = s;
+  std::ofstream(metrics_file) << all.dump(1) << "\n";
+  const bool plot = RunPlotScript("plot_sweep.py", {base + ".csv", base + ".png"}).empty();
+  const std::string md = SweepReport(s, plot);
+  std::ofstream(base + ".md") << md;
+  return md;
 }
 
 }  // namespace s4c::scenarios

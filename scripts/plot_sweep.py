@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""Plot of a controller-parameter sweep: Z11 at J2 (with Cp / (1 - Cf) for a Cf sweep) and the
-smallest absorbed energy (passivity), unstable points marked.
+"""Plot of a controller-parameter sweep: Z11 at J2 (with Cp / (1 - Cf) for a Cf sweep, Cp the
+configured position gain from the CSV's cp_over_one_minus_cf_2 column) and the smallest absorbed
+energy (passivity), unstable points marked.
 
 usage: plot_sweep.py sweep_<parameter>.csv out.png
 """
 import csv
+import math
 import sys
 
 import matplotlib
@@ -26,9 +28,10 @@ def main():
     for xi, zi, s in zip(x, z11, stable):
         if not s:
             a.plot(xi, zi, "rx", ms=10)
-    if param == "cf":
-        xs = [v for v in x if v < 0.99]
-        a.plot(xs, [1000.0 / (1 - v) for v in xs], "k--", lw=1, label="Cp / (1 - Cf)")
+    if param == "cf" and "cp_over_one_minus_cf_2" in rows[0]:
+        pairs = [(xi, float(r["cp_over_one_minus_cf_2"])) for xi, r in zip(x, rows)]
+        pairs = [(xi, e) for xi, e in pairs if math.isfinite(e)]
+        a.plot([p[0] for p in pairs], [p[1] for p in pairs], "k--", lw=1, label="Cp / (1 - Cf)")
     a.set_xlabel(param)
     a.set_ylabel("N m / rad")
     a.set_yscale("log")

@@ -9,6 +9,7 @@
 #include <s4c/scenarios/identification_report.h>
 #include <s4c/scenarios/parameter_file.h>
 #include <s4c/scenarios/progress.h>
+#include <s4c/scenarios/reproduce.h>
 #include <s4c/sim/mjcf_from_urdf.h>
 #include <s4c/sim/offscreen_renderer.h>
 
@@ -333,127 +334,7 @@ int Sweep(const std::string& file, const std::string& parameter, const std::stri
   Progress progress("sweep " + parameter);
   const auto points = RunSweep(e, controller, parameter, values, magnitude, progress.Count(parameter));
   progress.Finish();
-  std::printf("%s", WriteSweepReport(out, e, controller, parameter, points).c_str());
-  return 0;
-}
-
-// The body of the section of a Markdown report under the heading starting with `heading`, up to
-// the next heading of the same level (empty if there is none). Relative links are rewritten to
-// stay valid from the folder above the report's.
-std::string Section(const std::string& file, const std::string& heading) {
-  std::ifstream in(file);
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  const auto at = text.find(heading);
-  if (at == std::string::npos) return "";
-  const std::string level = heading.substr(0, heading.find(' ') + 1);
-  const auto end = text.find("\n" + level, at + heading.size());
-  const auto body = text.find('\n', at) + 1;
-  std::string section = text.substr(body, end == std::string::npos ? std::string::npos : end + 1 - body);
-  const std::string prefix = fs::path(file).parent_path().filename().string() + "/";
-  for (auto link = section.find("]("); link != std::string::npos; link = section.find("](", link + 2))
-    if (section.compare(link + 2, 4, "http") != 0 && section[link + 2] != '/') section.insert(link + 2, prefix);
-  return section;
-}
-
-int Reproduce(const std::string& out, const std::string& only, bool reidentify, bool render) {
-  const std::vector<std::string> steps = SplitList(only);
-  for (const auto& s : steps)
-    if (s != "identify" && s != "evaluate" && s != "door")
-      throw ConfigError("--only: expected identify, evaluate and/or door, found '" + s + "'");
-  auto wanted = [&](const char* s) { return std::find(steps.begin(), steps.end(), s) != steps.end(); };
-  const auto start = std::chrono::steady_clock::now();
-  auto say = [&](const std::string& what) {
-    std::fprintf(stderr, "[reproduce %6.1f s] %s\n",
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), what.c_str());
-  };
-  const fs::path root(out);
-  const fs::path params = root / "identify" / "params";
-  const bool have = fs::exists(params / "leader_coulomb.yaml") && fs::exists(params / "follower_coulomb.yaml") &&
-                    fs::exists(params / "leader.yaml") && fs::exists(params / "follower.yaml");
-  if (wanted("identify")) {
-    if (have && !reidentify) {
-      say("identification: reusing " + params.string() + " (--reidentify to run it again)");
-    } else {
-      fs::create_directories(params);
-      IdentifyArgs a;
-      a.params_dir = params.string();
-      say("identification, viscous friction (the paper's model, Table I)");
-      a.out = (root / "identify").string();
-      Identify("scenes/teleop.yaml", a);
-      say("identification, viscous and Coulomb friction (the controllers keep its viscous part)");
-      a.terms = "viscous,coulomb";
-      a.out = (root / "identify" / "coulomb").string();
-      Identify("scenes/teleop.yaml", a);
-    }
-  }
-  const bool own = fs::exists(params / "leader_coulomb.yaml") && fs::exists(params / "follower_coulomb.yaml");
-  const std::string parameters_dir = own ? params.string() : "";
-  if (!own) say("controllers use the shipped parameters in models/ident (no identification in " + out + ")");
-  if (wanted("evaluate")) {
-    say("transparency evaluation: free motion (Cf 0.5 and 0.3) and hard contact, six controllers");
-    Evaluate({"scenarios/free_motion.yaml", "scenarios/free_motion_cf0.3.yaml", "scenarios/hard_contact.yaml"},
-             (root / "evaluate").string(), 0, 0, "", parameters_dir);
-  }
-  if (wanted("door")) {
-    say(std::string("door opening, six controllers") + (render ? ", with renders" : ""));
-    Door("scenarios/door.yaml", (root / "door").string(), "", 0, render, "", parameters_dir);
-  }
-  // One report: each result next to the paper's claim, linking to the full reports.
-  std::ostringstream md;
-  md << "# s4c: the paper, reproduced in the sim\n\n"
-     << "Noohian et al., *Sensorless Four-Channel Control Architecture Using Inverse Dynamics Modeling for "
-        "Human-Scale Bilateral Teleoperation*, rerun on the simulated WAMs by `s4c reproduce`. Full reports: "
-        "[identification](identify/report.md), [transparency evaluation](evaluate/report.md), [door](door/report.md). "
-        "Controllers' parameters: "
-     << (own ? "identified in this run (`identify/params/`)" : "the shipped `models/ident/`") << ".\n\n";
-  const std::string ident = (root / "identify" / "report.md").string();
-  if (fs::exists(ident)) {
-    const std::string t1 = Section(ident, "## Table I");
-    md << "## Identification (Table I)\n\n**Paper:** validation NRMSE per joint 2.3-5.7 % on five trajectories, "
-          "viscous friction only.\n\n"
-       << t1 << "\nWhere the sim differs: `docs/identification.md` (J1's "
-          "dry friction, which a viscous-only model cannot fit; the Coulomb-aware fit brings it down).\n\n";
-  }
-  const std::string eval = (root / "evaluate" / "report.md").string();
-  if (fs::exists(eval)) {
-    const std::string t3 = Section(eval, "## Table III");
-    const std::string claims = Section(eval, "## The paper's findings");
-    md << "## External-torque estimation (Table III)\n\n**Paper:** estimation NRMSE mostly 1-13 %.\n\n"
-       << t3
-       << "\n## Transparency\n\n**Paper:** 4c-DC best in free-motion tracking, leader impedance and Z11; force "
-          "feedback doubles Z11; Cf = 0.5 passive, Cf = 1 unstable.\n\n"
-       << claims
-       << "\n![tracking](evaluate/free_motion_cf0.3_tracking_nrmse.png)\n![impedance](evaluate/free_motion_cf0.3_leader_impedance.png)\n"
-          "![z11](evaluate/hard_contact_z11.png)\n\n";
-  }
-  const std::string door = (root / "door" / "report.md").string();
-  if (fs::exists(door)) {
-    const std::string outcome = Section(door, "## Task outcome");
-    const std::string against = Section(door, "## Against the paper");
-    md << "## Door opening\n\n**Paper:** the operator opens a door through the follower, with contact at the end "
-          "effector and along the links; 4c-DC tracks position and force best in both phases.\n\n"
-       << outcome
-       << against
-       << "\n![door 4c-DC](door/door_4c-DC.png)\n\n";
-    // 4c-DC's key frames, event by event, from every camera that rendered them.
-    const fs::path renders = root / "door" / "renders";
-    for (const std::string event : {"approach", "handle", "contact", "open"}) {
-      std::vector<std::string> frames;
-      if (fs::exists(renders))
-        for (const auto& f : fs::directory_iterator(renders)) {
-          const std::string name = f.path().filename().string();
-          if (name.rfind("4c-DC_" + event, 0) == 0 && f.path().extension() == ".png") frames.push_back(name);
-        }
-      std::sort(frames.begin(), frames.end());
-      for (const auto& f : frames) md << "![" << event << "](door/renders/" << f << ") ";
-    }
-    md << "\n\n";
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  md << "Wall time of this run: " << std::lround(wall) << " s.\n";
-  fs::create_directories(root);
-  std::ofstream(root / "report.md") << md.str();
-  say("wrote " + (root / "report.md").string());
+  std::printf("%s", WriteSweepReport(out, e, controller, parameter, points, magnitude).c_str());
   return 0;
 }
 
@@ -674,11 +555,11 @@ int main(int argc, char** argv) {
 
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "main job: identification, transparency evaluation and door study, figures, renders, one report");
-  std::string repro_out = "results", repro_only = "identify,evaluate,door";
-  bool repro_reidentify = false, repro_no_render = false;
-  reproduce->add_option("--out", repro_out, "results folder")->capture_default_str();
-  reproduce->add_option("--only", repro_only, "comma-separated parts: identify, evaluate, door")->capture_default_str();
-  reproduce->add_flag("--reidentify", repro_reidentify, "identify again even if <out>/identify/params holds parameters");
+  ReproduceOptions repro;
+  bool repro_no_render = false;
+  reproduce->add_option("--out", repro.out, "results folder")->capture_default_str();
+  reproduce->add_option("--only", repro.only, "comma-separated parts: identify, evaluate, door, sweep")->capture_default_str();
+  reproduce->add_flag("--reidentify", repro.reidentify, "identify again even if <out>/identify/params holds parameters");
   reproduce->add_flag("--no-render", repro_no_render, "no key frames or videos");
 
   CLI11_PARSE(app, argc, argv);
@@ -688,7 +569,10 @@ int main(int argc, char** argv) {
     if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix);
     if (base_params->parsed()) return BaseParams(base_args, terms, base_json);
     if (identify->parsed()) return Identify(identify_scene.scene, ia);
-    if (reproduce->parsed()) return Reproduce(repro_out, repro_only, repro_reidentify, !repro_no_render);
+    if (reproduce->parsed()) {
+      repro.render = !repro_no_render;
+      return Reproduce(repro);
+    }
     if (door->parsed()) return Door(door_file, door_out, door_controllers, door_duration, !door_no_render, door_camera);
     if (sweep->parsed()) return Sweep(sweep_file, sweep_param, sweep_values, sweep_controller, sweep_magnitude, sweep_out);
     if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_trials, eval_duration, eval_controllers);

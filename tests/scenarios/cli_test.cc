@@ -142,6 +142,12 @@ TEST(Cli, EvaluateWritesMetricsReportAndTrialLogs) {
   const auto metrics = nlohmann::json::parse(std::ifstream(dir / "metrics.json"));
   EXPECT_EQ(metrics["experiments"]["free_motion"]["trials"].size(), 4u);  // 2 controllers x 2 magnitudes
   EXPECT_EQ(metrics["experiments"]["hard_contact"]["trials"].size(), 4u);
+  // The settings the reports and claims read, and Welch's p between every pair of controllers.
+  const auto& hc = metrics["experiments"]["hard_contact"];
+  EXPECT_EQ(hc["settings"]["force_gain"].get<double>(), 0.5);
+  EXPECT_EQ(hc["settings"]["position_gains"]["kp"][1].get<double>(), 1000.0);
+  EXPECT_EQ(hc["summary"]["z11"]["2c-GC"]["p"]["4c-DC"].size(), 4u);
+  EXPECT_EQ(hc["end_frames"]["4c-DC"].get<std::string>(), "trials/hard_contact/4c-DC_end.png");
   EXPECT_TRUE(fs::exists(dir / "report.md"));
   EXPECT_TRUE(fs::exists(dir / "trials" / "hard_contact" / "4c-DC_m1_t0.csv"));
   const Result bad = S4c("evaluate --controllers 2c-GC,9c-XX --out " + dir.string());
@@ -178,6 +184,9 @@ TEST(Cli, ReproduceRunsTheChosenPartsAndRefusesUnknownOnes) {
   const Result bad = S4c("reproduce --only identify,doors --out " + dir.string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("doors"), std::string::npos) << bad.out;
+  // An earlier run's key frames are on disk; a --no-render run must not show them.
+  fs::create_directories(dir / "door" / "renders");
+  std::ofstream(dir / "door" / "renders" / "4c-DC_approach.png") << "an earlier run's frame";
   const Result r = S4c("reproduce --only door --no-render --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("shipped parameters"), std::string::npos) << r.out;  // nothing identified in dir
@@ -185,6 +194,24 @@ TEST(Cli, ReproduceRunsTheChosenPartsAndRefusesUnknownOnes) {
   const std::string report((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(report.find("## Door opening"), std::string::npos);
   EXPECT_EQ(report.find("## Transparency"), std::string::npos);  // not asked for
+  EXPECT_EQ(report.find("renders/"), std::string::npos) << report;
+  EXPECT_NE(report.find("Renders were off"), std::string::npos) << report;
+  std::ifstream door_in(dir / "door" / "report.md");
+  const std::string door_report((std::istreambuf_iterator<char>(door_in)), {});
+  EXPECT_EQ(door_report.find("renders/"), std::string::npos) << door_report;
+  // Every claim is there; the evaluation's and identification's are not run, with their command.
+  EXPECT_NE(report.find("44 claims of the paper"), std::string::npos) << report;
+  EXPECT_NE(report.find("`s4c evaluate --out " + (dir / "evaluate").string() + "`"), std::string::npos) << report;
+  EXPECT_NE(report.find("`s4c reproduce --only identify --out " + dir.string() + "`"), std::string::npos) << report;
+  EXPECT_NE(report.find("| The operator drives the follower to turn the handle and push the door open | "),
+            std::string::npos) << report;
+  const auto top = nlohmann::json::parse(std::ifstream(dir / "metrics.json"));
+  EXPECT_TRUE(top["parts"]["door"]["this_run"].get<bool>());
+  EXPECT_FALSE(top["parts"]["evaluate"]["present"].get<bool>());
+  EXPECT_GT(top["claims"]["counts"]["not run"].get<int>(), 0);
+  const auto door = nlohmann::json::parse(std::ifstream(dir / "door" / "metrics.json"));
+  EXPECT_FALSE(door["render"].get<bool>());
+  EXPECT_TRUE(door["key_frames"].empty());
   EXPECT_TRUE(fs::exists(dir / "door" / "report.md"));
   // Parameters already in <out>/identify/params are reused, and then the controllers load them.
   fs::create_directories(dir / "identify" / "params");

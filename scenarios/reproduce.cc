@@ -1,0 +1,300 @@
+#include <s4c/scenarios/reproduce.h>
+
+#include <s4c/scenarios/claims.h>
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/door_study.h>
+#include <s4c/scenarios/evaluation.h>
+#include <s4c/scenarios/format.h>
+#include <s4c/scenarios/identification_report.h>
+#include <s4c/scenarios/parameter_file.h>
+#include <s4c/scenarios/progress.h>
+#include <s4c/scenarios/settings.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace s4c::scenarios {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::vector<std::string> kParts{"identify", "evaluate", "door", "sweep"};
+
+// A part's metrics and whether this run made them.
+struct Part {
+  json metrics;        // null: no data
+  bool this_run = false;
+  std::string file;    // relative to the results folder
+};
+
+json ReadJson(const fs::path& file) {
+  if (!fs::exists(file)) return json();
+  try {
+    return json::parse(std::ifstream(file));
+  } catch (const json::exception&) {
+    return json();
+  }
+}
+
+Part Earlier(const fs::path& root, const std::string& file) {
+  Part p;
+  p.file = file;
+  p.metrics = ReadJson(root / file);
+  return p;
+}
+
+// Both arms with the model terms `terms`: parameter files into `params`, the report into `dir`.
+json Identify(const std::string& terms, const fs::path& params, const fs::path& dir, const std::string& step) {
+  std::vector<IdentificationResult> results;
+  std::vector<std::string> files;
+  const std::vector<std::string> arms{"leader", "follower"};
+  for (size_t i = 0; i < arms.size(); ++i) {
+    IdentificationConfig c;
+    c.scene = "scenes/teleop.yaml";
+    c.arm = arms[i];
+    c.regressor = ParseRegressorOptions(terms);
+    Progress progress(step + " " + terms + " " + arms[i]);
+    results.push_back(RunIdentification(c, [&](double fraction, const std::string& stage) { progress.Update(fraction, stage); }));
+    progress.Finish();
+    const std::string suffix = results.back().regressor_options.coulomb ? "_coulomb" : "";
+    const std::string file = (params / (arms[i] + suffix + ".yaml")).string();
+    WriteParameterFile(file, results.back());
+    files.push_back(file);
+  }
+  const std::string note = WriteIdentificationReport(dir.string(), results, files);
+  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+  return ReadJson(dir / "metrics.json");
+}
+
+std::string Provenance(const Part& p) {
+  return p.this_run ? "" : " (from an earlier run: `" + p.file + "`)";
+}
+
+}  // namespace
+
+int Reproduce(const ReproduceOptions& o) {
+  const std::vector<std::string> steps = SplitList(o.only);
+  for (const auto& s : steps)
+    if (std::find(kParts.begin(), kParts.end(), s) == kParts.end())
+      throw ConfigError("--only: expected identify, evaluate, door and/or sweep, found '" + s + "'");
+  auto wanted = [&](const std::string& s) { return std::find(steps.begin(), steps.end(), s) != steps.end(); };
+  const auto start = std::chrono::steady_clock::now();
+  int step = 0;
+  const int step_count = static_cast<int>(std::count_if(kParts.begin(), kParts.end(), wanted));
+  auto say = [&](const std::string& what) {
+    std::fprintf(stderr, "[reproduce %6.1f s] %s\n",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), what.c_str());
+  };
+  auto label = [&](const std::string& part) { return "reproduce " + std::to_string(step) + "/" + std::to_string(step_count) + " " + part; };
+  const PaperClaims paper = LoadPaperClaims();
+  const fs::path root(o.out);
+  fs::create_directories(root);
+  const fs::path params = root / "identify" / "params";
+  Part identify = Earlier(root, "identify/metrics.json"), coulomb = Earlier(root, "identify/coulomb/metrics.json");
+  if (wanted("identify")) {
+    ++step;
+    const bool have = fs::exists(params / "leader_coulomb.yaml") && fs::exists(params / "follower_coulomb.yaml") &&
+                      fs::exists(params / "leader.yaml") && fs::exists(params / "follower.yaml");
+    if (have && !o.reidentify) {
+      say("identification: reusing " + params.string() + " (--reidentify to run it again)");
+    } else {
+      fs::create_directories(params);
+      say("identification, viscous friction (the paper's model, Table I)");
+      identify.metrics = Identify("viscous", params, root / "identify", label("identify"));
+      identify.this_run = true;
+      say("identification, viscous and Coulomb friction (the controllers keep its viscous part)");
+      coulomb.metrics = Identify("viscous,coulomb", params, root / "identify" / "coulomb", label("identify"));
+      coulomb.this_run = true;
+    }
+  }
+  const bool own = fs::exists(params / "leader_coulomb.yaml") && fs::exists(params / "follower_coulomb.yaml");
+  const std::string parameters_dir = own ? params.string() : "";
+  if (!own) say("controllers use the shipped parameters in models/ident (no identification in " + o.out + ")");
+
+  Part evaluate = Earlier(root, "evaluate/metrics.json");
+  if (wanted("evaluate")) {
+    ++step;
+    say("transparency evaluation: free motion (Cf 0.5 and 0.3) and hard contact, six controllers");
+    std::vector<ExperimentConfig> experiments;
+    for (const char* f : {"scenarios/free_motion.yaml", "scenarios/free_motion_cf0.3.yaml", "scenarios/hard_contact.yaml"}) {
+      ExperimentConfig e = LoadExperiment(ModelPath(f));
+      e.parameters_dir = parameters_dir;
+      e.Validate();
+      experiments.push_back(e);
+    }
+    const std::string dir = (root / "evaluate").string();
+    EvaluationResult r;
+    {
+      Progress progress(label("evaluate"));
+      r = RunEvaluation(experiments, dir, progress.Steps());
+    }
+    const std::string note = WriteEvaluationReport(dir, r);
+    if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+    evaluate.metrics = EvaluationMetrics(r);
+    evaluate.this_run = true;
+  }
+
+  Part door = Earlier(root, "door/metrics.json");
+  if (wanted("door")) {
+    ++step;
+    say(std::string("door opening, six controllers") + (o.render ? ", with renders" : ", renders off"));
+    DoorStudyConfig c = LoadDoorStudy(ModelPath("scenarios/door.yaml"));
+    c.settings.parameters_dir = parameters_dir;
+    c.Validate();
+    const std::string dir = (root / "door").string();
+    DoorStudyResult r;
+    {
+      Progress progress(label("door"));
+      r = RunDoorStudy(c, dir, o.render, progress.Steps());
+    }
+    if (!r.render_note.empty()) std::fprintf(stderr, "note: %s\n", r.render_note.c_str());
+    const std::string note = WriteDoorReport(dir, c, r);
+    if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+    door.metrics = DoorStudyMetrics(c, r);
+    door.this_run = true;
+  }
+
+  Part sweep = Earlier(root, "sweep/metrics.json");
+  if (wanted("sweep")) {
+    ++step;
+    // The stability limits of the paper (Cf = 1 unstable, Cf = 0.5 passive; alpha = 1 unstable,
+    // 0.25 stable), on 4c-DC in hard contact; the values the claims name are always included.
+    const ExperimentConfig e = [&] {
+      ExperimentConfig x = LoadExperiment(ModelPath("scenarios/hard_contact.yaml"));
+      x.parameters_dir = parameters_dir;
+      return x;
+    }();
+    std::map<std::string, std::set<double>> values{{"cf", {0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0}},
+                                                   {"alpha", {0.25, 0.5, 0.75, 1.0}}};
+    for (const auto& claim : paper.claims)
+      for (const auto& [key, v] : claim.setting)
+        if (v.is_number() && (key == "force_gain" || key == "acceleration_scale"))
+          values[key == "force_gain" ? "cf" : "alpha"].insert(v.get<double>());
+    for (const auto& [parameter, set] : values) {
+      say("sweep of " + parameter + " on hard contact, 4c-DC");
+      Progress progress(label("sweep " + parameter));
+      const auto points = RunSweep(e, "4c-DC", parameter, std::vector<double>(set.begin(), set.end()), 0,
+                                   progress.Count(parameter));
+      progress.Finish();
+      WriteSweepReport((root / "sweep").string(), e, "4c-DC", parameter, points, 0);
+    }
+    sweep.metrics = ReadJson(root / "sweep" / "metrics.json");
+    sweep.this_run = true;
+  }
+
+  // The claims, from every part's metrics.
+  ResultsData data;
+  data.out = o.out;
+  data.identify = identify.metrics;
+  data.identify_coulomb = coulomb.metrics;
+  data.evaluate = evaluate.metrics;
+  data.door = door.metrics;
+  data.sweep = sweep.metrics;
+  const json claims = ClaimsJson(CheckClaims(paper, data));
+
+  std::ostringstream md;
+  md << "# s4c: the paper, reproduced in the sim\n\n"
+     << "Noohian et al., *Sensorless Four-Channel Control Architecture Using Inverse Dynamics Modeling for "
+        "Human-Scale Bilateral Teleoperation*, rerun on the simulated WAMs by `s4c reproduce`, composed from the "
+        "parts' `metrics.json`. Full reports:";
+  for (const auto& [name, part, file] : {std::make_tuple("identification", &identify, "identify/report.md"),
+                                         std::make_tuple("transparency evaluation", &evaluate, "evaluate/report.md"),
+                                         std::make_tuple("door", &door, "door/report.md")})
+    if (!part->metrics.is_null()) md << " [" << name << "](" << file << ")";
+  md << ". Controllers' parameters: " << (own ? "identified in `identify/params/`" : "the shipped `models/ident/`")
+     << ".\n\n";
+
+  md << "## The paper's claims\n\n"
+     << "Every claim of the paper (`scenarios/paper_claims.yaml`), checked on every run that has its data. A claim "
+        "agrees only when its direction holds at every joint named and, where the paper claims p < 0.05, the sim's "
+        "Welch p < 0.05 too (and a claim that a controller is better needs that controller to run without a fault). "
+        "Where the sim differs, `docs/teleoperation.md` gives the evidence and the mechanism.\n\n"
+     << ClaimsMarkdown(claims) << "\n";
+
+  if (!identify.metrics.is_null()) {
+    md << "## Identification (Table I)" << Provenance(identify) << "\n\n"
+       << "Validation NRMSE per joint, mean (std) % over " << identify.metrics.value("validation_trajectories", 0)
+       << " trajectories, the paper's model (viscous friction); the paper's values after each arm's column.\n\n";
+    const std::string estimate = identify.metrics.value("has_feasible", false) ? "feasible" : "ols";
+    md << (estimate == "feasible" ? "Physically feasible estimate (as the paper):\n\n" : "OLS estimate:\n\n")
+       << TableOneMarkdown(paper, identify.metrics, estimate)
+       << "\nWhere the sim differs: `docs/identification.md` (J1's dry friction, which a viscous-only model cannot "
+          "fit; the Coulomb-aware fit brings it down).\n\n";
+  }
+  if (!evaluate.metrics.is_null()) {
+    const json& ex = evaluate.metrics["experiments"];
+    std::string hard_contact;
+    std::vector<std::string> order;
+    for (const auto& n : evaluate.metrics.value("order", json::array())) order.push_back(n.get<std::string>());
+    for (const auto& n : order)
+      if (ex[n]["settings"].value("kind", "") == "hard_contact" && hard_contact.empty()) hard_contact = n;
+    if (!hard_contact.empty())
+      md << "## External-torque estimation (Table III)" << Provenance(evaluate) << "\n\nFrom `" << hard_contact
+         << "`, as the paper (weights on the leader, the follower on the scale).\n\n"
+         << TableThreeMarkdown(paper, ex[hard_contact]) << "\n";
+    md << "## Transparency" << Provenance(evaluate) << "\n\nBar charts of every experiment (mean and std over the "
+          "trials, one panel per joint with its own scale; J2 and J4 are the headline joints):\n\n";
+    for (const auto& n : order)
+      for (const auto& key : ex[n].value("metrics", json::array())) {
+        const std::string png = "evaluate/" + n + "_" + key.get<std::string>() + ".png";
+        if (key.get<std::string>().find("estimation") == std::string::npos && fs::exists(root / png))
+          md << "![" << n << " " << key.get<std::string>() << "](" << png << ")\n";
+      }
+    md << "\n";
+  }
+  if (!sweep.metrics.is_null()) {
+    md << "## Stability: sweeps" << Provenance(sweep) << "\n\n";
+    for (const auto& [parameter, s] : sweep.metrics["sweeps"].items()) {
+      std::string text = SweepReport(s, fs::exists(root / "sweep" / ("sweep_" + parameter + ".png")));
+      // The sweep's own headings and links, one level down and from the top folder.
+      text.replace(0, 2, "###");
+      const auto link = text.find("](sweep_");
+      if (link != std::string::npos) text.insert(link + 2, "sweep/");
+      md << text << "\n";
+    }
+  }
+  if (!door.metrics.is_null()) {
+    md << "## Door opening" << Provenance(door) << "\n\n" << DoorOutcomeMarkdown(door.metrics);
+    if (fs::exists(root / "door" / "door_4c-DC.png")) md << "![door 4c-DC](door/door_4c-DC.png)\n\n";
+    if (!door.this_run) {
+      md << "Key frames: see `door/report.md` of that run.\n\n";
+    } else if (!door.metrics.value("render", false)) {
+      md << "Renders were off for this run (`--no-render`): no key frames.\n\n";
+    } else {
+      // 4c-DC's key frames, event by event, from every camera this run rendered them with.
+      for (const std::string event : {"approach", "handle", "contact", "open"})
+        for (const auto& k : door.metrics["key_frames"])
+          if (k.value("controller", "") == "4c-DC" && k.value("event", "").rfind(event, 0) == 0)
+            md << "![" << k.value("event", "") << "](door/" << k.value("file", "") << ") ";
+      md << "\n\n";
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  md << "Wall time of this run: " << Num(wall) << " s.\n";
+  std::ofstream(root / "report.md") << md.str();
+
+  json top;
+  top["wall_seconds"] = wall;
+  top["claims"] = claims;
+  for (const auto& [name, part] : {std::make_pair("identify", &identify), std::make_pair("identify_coulomb", &coulomb),
+                                   std::make_pair("evaluate", &evaluate), std::make_pair("door", &door),
+                                   std::make_pair("sweep", &sweep)})
+    top["parts"][name] = {{"file", part->file}, {"present", !part->metrics.is_null()}, {"this_run", part->this_run}};
+  std::ofstream(root / "metrics.json") << top.dump(1) << "\n";
+  const json& n = claims["counts"];
+  say("claims: " + std::to_string(n.value("agrees", 0)) + " agree, " + std::to_string(n.value("disagrees", 0)) +
+      " disagree, " + std::to_string(n.value("undecided", 0)) + " undecided, " + std::to_string(n.value("not run", 0)) +
+      " not run");
+  say("wrote " + (root / "report.md").string());
+  return 0;
+}
+
+}  // namespace s4c::scenarios

@@ -1,0 +1,25 @@
+#pragma once
+// `s4c reproduce`: the main job. Identifies both arms (the paper's viscous model, and the
+// viscous + Coulomb model whose viscous part the controllers use), runs the transparency
+// evaluation and the door study (and, when asked, the Cf and alpha sweeps), and composes one
+// report from their metrics: every claim of the paper checked (or marked not run), Tables I and
+// III marked against the paper's, the key frames this run rendered.
+
+#include <string>
+
+namespace s4c::scenarios {
+
+struct ReproduceOptions {
+  std::string out = "results";                 ///< results folder
+  std::string only = "identify,evaluate,door"; ///< parts to run: identify, evaluate, door, sweep
+  bool reidentify = false;                     ///< identify even if <out>/identify/params holds parameters
+  bool render = true;                          ///< door key frames and videos
+};
+
+/// Runs the parts asked for and writes <out>/report.md and <out>/metrics.json (the claims'
+/// verdicts and which part's data came from this run). Parts not run this time are composed from
+/// the metrics.json an earlier run left in <out>, and say so. Progress on stderr. Throws
+/// ConfigError on an unknown part. Returns the exit code.
+int Reproduce(const ReproduceOptions& options);
+
+}  // namespace s4c::scenarios

@@ -1,0 +1,167 @@
+// The paper's claims as data and their evaluator: the shipped file, refusals, the agreement
+// rule (direction and, where claimed, significance), "not run" with a command, and reports
+// rendered from the metrics data rather than recomputed.
+
+#include <s4c/scenarios/claims.h>
+#include <s4c/scenarios/config.h>
+#include <s4c/scenarios/evaluation.h>
+#include "tests/support/error_message.h"
+#include "tests/support/scenario_files.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+
+namespace s4c::scenarios {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ScenarioFile;
+
+const PaperClaims& Paper() {
+  static const PaperClaims paper = LoadPaperClaims(ScenarioFile("paper_claims.yaml"));
+  return paper;
+}
+
+TEST(PaperClaims, ShippedFileHoldsEveryClaimAndTheTables) {
+  const PaperClaims& p = Paper();
+  EXPECT_EQ(p.claims.size(), 44u);
+  std::set<std::string> ids;
+  for (const auto& c : p.claims) ids.insert(c.id);
+  // Those the sim is known to contradict are there too.
+  for (const char* id : {"force_tracking_no_difference_across_baselines", "dc_z11_unchanged_vs_2c_gc",
+                         "dc_force_tracking_unchanged_vs_2c_gc", "lfb_no_z11_improvement", "lfb_no_force_tracking_improvement",
+                         "cf_1_unstable"})
+    EXPECT_TRUE(ids.count(id)) << id;
+  EXPECT_EQ(p.table3_controllers.size(), 6u);
+  EXPECT_EQ(p.table3_joints, (std::vector<int>{2, 4}));
+  EXPECT_DOUBLE_EQ(p.Table3Max(), 12.71);  // 2c-GC-LFB, follower J2
+  EXPECT_DOUBLE_EQ(p.Table1Max("leader"), 5.69);
+  EXPECT_DOUBLE_EQ(p.table3.at("2c-DC").at("follower")[0].std, 12.69);
+}
+
+TEST(PaperClaims, UnknownKeysAndBadValuesAreRefused) {
+  const std::string typo = testing::MutatedScenario("paper_claims.yaml", "    where: \"Sec. IV-E, Fig. 5\"\n", "    whre: x\n");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadPaperClaims(typo); }),
+              ::testing::AllOf(HasSubstr(typo), HasSubstr("whre"), HasSubstr("unknown key"), HasSubstr("allowed: id, text")));
+  const std::string kind = testing::MutatedScenario("paper_claims.yaml", "    kind: better\n", "    kind: bettr\n");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadPaperClaims(kind); }),
+              ::testing::AllOf(HasSubstr("kind"), HasSubstr("bettr")));
+  std::filesystem::remove(typo);
+}
+
+TEST(PaperClaims, WithoutDataEveryClaimIsNotRunWithACommand) {
+  ResultsData none;
+  none.out = "results";
+  const auto checks = CheckClaims(Paper(), none);
+  ASSERT_EQ(checks.size(), Paper().claims.size());
+  for (const auto& c : checks) {
+    EXPECT_EQ(c.verdict, Verdict::kNotRun) << c.claim->id;
+    const bool command = c.sim.find("`s4c ") == 0 || c.sim.find("no command yet") == 0;
+    EXPECT_TRUE(command) << c.claim->id << ": " << c.sim;
+    if (c.claim->id == "cf_1_unstable") {
+      EXPECT_THAT(c.sim, HasSubstr("s4c sweep --parameter cf --values 1"));
+    }
+    if (c.claim->experiment == "door") {
+      EXPECT_THAT(c.sim, HasSubstr("s4c door --out results/door"));
+    }
+  }
+  const std::string md = ClaimsMarkdown(ClaimsJson(checks));
+  EXPECT_THAT(md, HasSubstr("44 claims of the paper in 44 checks: 0 agree, 0 disagree, 44 not run"));
+}
+
+// A free-motion evaluation made up of chosen numbers: every controller's tracking NRMSE and
+// leader impedance at all joints are `base` + `step` x trial.
+EvaluationResult FreeMotion(const std::map<std::string, std::pair<double, double>>& tracking) {
+  EvaluationResult r;
+  ExperimentConfig e = LoadExperiment(ScenarioFile("free_motion.yaml"));
+  r.experiments.push_back(e);
+  r.trials.emplace_back();
+  r.end_frames.emplace_back();
+  for (const auto& c : e.controllers)
+    for (int m = 0; m < e.magnitudes(); ++m)
+      for (int t = 0; t < e.trials; ++t) {
+        TrialMetrics x;
+        x.controller = c;
+        x.magnitude = m;
+        x.trial = t;
+        const auto [base, step] = tracking.count(c) ? tracking.at(c) : std::make_pair(5.0, 0.1);
+        x.tracking_nrmse = JointVector::Constant(4, base + step * (m * e.trials + t));
+        x.leader_impedance = JointVector::Constant(4, 10.0 + 0.1 * t);
+        x.estimation_nrmse_leader = JointVector::Constant(4, 3.0);
+        r.trials.back().push_back(x);
+      }
+  return r;
+}
+
+const ClaimCheck& Find(const std::vector<ClaimCheck>& checks, const std::string& id) {
+  for (const auto& c : checks)
+    if (c.claim->id == id) return c;
+  ADD_FAILURE() << "no check of " << id;
+  return checks.front();
+}
+
+TEST(PaperClaims, AgreementNeedsTheDirectionAndTheClaimedSignificance) {
+  ResultsData data;
+  // 2c-DC clearly below 2c-GC: direction and p < 0.05.
+  data.evaluate = EvaluationMetrics(FreeMotion({{"2c-GC", {1.0, 0.01}}, {"2c-DC", {0.5, 0.01}}, {"4c-GC", {0.9, 0.01}}}));
+  auto checks = CheckClaims(Paper(), data);
+  EXPECT_EQ(Find(checks, "dc_improves_tracking_vs_2c_gc").verdict, Verdict::kAgrees);
+  EXPECT_EQ(Find(checks, "dc_improves_tracking_vs_2c_gc").run, "free_motion (Cf 0.5)");
+  EXPECT_EQ(Find(checks, "fourc_gc_improves_tracking_vs_2c_gc").verdict, Verdict::kAgrees);
+  // 4c-DC at 5 is not below the baselines.
+  const ClaimCheck& best = Find(checks, "fourc_dc_tracking_beats_baselines");
+  EXPECT_EQ(best.verdict, Verdict::kDisagrees);
+  EXPECT_THAT(best.why, HasSubstr("not lower"));
+  // The same means, but trials spread so widely that the difference is not significant: the
+  // claim with p < 0.05 disagrees, the one without still agrees.
+  data.evaluate = EvaluationMetrics(FreeMotion({{"2c-GC", {1.0, 0.8}}, {"2c-DC", {0.5, 0.8}}, {"4c-GC", {0.9, 0.8}}}));
+  checks = CheckClaims(Paper(), data);
+  const ClaimCheck& dc = Find(checks, "dc_improves_tracking_vs_2c_gc");
+  EXPECT_EQ(dc.verdict, Verdict::kDisagrees);
+  EXPECT_THAT(dc.why, HasSubstr("not significant"));
+  EXPECT_EQ(Find(checks, "fourc_gc_improves_tracking_vs_2c_gc").verdict, Verdict::kAgrees);
+  // Hard-contact, identification and door claims have no data here: not run, with a command.
+  EXPECT_EQ(Find(checks, "fourc_gc_raises_z11_vs_2c_gc").verdict, Verdict::kNotRun);
+  EXPECT_THAT(Find(checks, "fourc_gc_raises_z11_vs_2c_gc").sim, HasSubstr("s4c evaluate scenarios/hard_contact.yaml"));
+  EXPECT_EQ(Find(checks, "door_opens").verdict, Verdict::kNotRun);
+}
+
+TEST(PaperClaims, StabilityClaimsReadTheSweeps) {
+  ExperimentConfig e = LoadExperiment(ScenarioFile("hard_contact.yaml"));
+  e.gains.kp(1) = 2000.0;  // Cp of the report comes from the configured gains
+  std::vector<SweepPoint> points(2);
+  points[0].value = 0.5;
+  points[0].metrics.z11 = JointVector::Constant(4, 3900.0);
+  points[1].value = 1.0;
+  points[1].metrics.faults = 3;
+  points[1].metrics.max_position_error = 0.8;
+  const nlohmann::json sweep = SweepMetrics(e, "4c-DC", "cf", 0, points);
+  EXPECT_DOUBLE_EQ(sweep["points"][0]["cp_over_one_minus_cf"][1].get<double>(), 4000.0);
+  EXPECT_TRUE(sweep["points"][1]["cp_over_one_minus_cf"][1].is_null());
+  EXPECT_THAT(SweepReport(sweep, false), HasSubstr("| 0.5 | yes | yes | 0 | 3900 | 4000 |"));
+  ResultsData data;
+  data.sweep["sweeps"]["cf"] = sweep;
+  const auto checks = CheckClaims(Paper(), data);
+  const ClaimCheck& unstable = Find(checks, "cf_1_unstable");
+  EXPECT_EQ(unstable.verdict, Verdict::kAgrees);
+  EXPECT_EQ(unstable.part, "sweep");
+  EXPECT_EQ(Find(checks, "cf_05_passive").verdict, Verdict::kAgrees);
+  // Only a sweep of the setting a claim names checks it: alpha's claims are not run.
+  EXPECT_EQ(Find(checks, "raw_acceleration_unstable").verdict, Verdict::kNotRun);
+}
+
+TEST(Reports, EvaluationReportIsRenderedFromTheMetrics) {
+  nlohmann::json metrics = EvaluationMetrics(FreeMotion({{"2c-GC", {1.0, 0.01}}}));
+  const std::string before = EvaluationReport(metrics, Paper(), false);
+  EXPECT_THAT(before, HasSubstr("| 2c-GC | 1.02 (0.0187) * |"));
+  // A number changed in metrics.json is the number the report shows.
+  metrics["experiments"]["free_motion"]["summary"]["tracking_nrmse"]["2c-GC"]["mean"][0] = 123.456;
+  EXPECT_THAT(EvaluationReport(metrics, Paper(), false), HasSubstr("| 2c-GC | 123 (0.0187) * |"));
+  EXPECT_THAT(before, HasSubstr("Cp: kp = 750 1000 400 200"));
+}
+
+}  // namespace
+}  // namespace s4c::scenarios

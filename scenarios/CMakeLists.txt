@@ -1,4 +1,5 @@
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.Math (header-only): Student's t for Welch's test
 
 add_library(s4c_scenarios
   config.cc
@@ -11,16 +12,20 @@ add_library(s4c_scenarios
   experiment_config.cc
   trial.cc
   scoring.cc
+  format.cc
+  progress.cc
+  claims.cc
   evaluation.cc
   door_config.cc
   door_trial.cc
   door_scoring.cc
   door_report.cc
+  reproduce.cc
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios
-  PUBLIC s4c::sim s4c::io s4c::ident s4c::urdf
-  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:s4c_warnings>)
+  PUBLIC s4c::sim s4c::io s4c::ident s4c::urdf nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:s4c_warnings>)
 # Where an installed s4c keeps its data, the last place data_paths.cc looks (an install
 # location, never the source tree).
 set_source_files_properties(data_paths.cc PROPERTIES

@@ -1,45 +1,12 @@
-// Scoring of a door run: per-phase tracking and estimation, task outcome.
+// Scoring of a door run: per-phase tracking and estimation (the primitives of scoring.h over
+// the samples of each phase), task outcome.
 
 #include <s4c/scenarios/door_study.h>
+#include <s4c/scenarios/scoring.h>
 
-#include <s4c/controller/model/dynamics.h>
-#include <s4c/scenarios/config.h>
-#include <s4c/scenarios/scenario_fields.h>
-#include <s4c/controller/io/yaml_fields.h>
-#include <s4c/sim/offscreen_renderer.h>
-#include <s4c/sim/video_writer.h>
-
-#include <yaml-cpp/yaml.h>
-
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <memory>
 
 namespace s4c::scenarios {
-
-namespace {
-
-// NRMSE over the samples where `mask` holds.
-JointVector MaskedNrmse(const Eigen::MatrixXd& x, const Eigen::MatrixXd& ref, const std::vector<char>& mask) {
-  std::vector<Eigen::Index> rows;
-  for (std::size_t k = 0; k < mask.size(); ++k)
-    if (mask[k]) rows.push_back(static_cast<Eigen::Index>(k));
-  if (rows.empty()) {
-    JointVector n(static_cast<int>(ref.cols()));
-    n.setConstant(std::nan(""));
-    return n;
-  }
-  Eigen::MatrixXd a(rows.size(), x.cols()), b(rows.size(), ref.cols());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    a.row(static_cast<Eigen::Index>(i)) = x.row(rows[i]);
-    b.row(static_cast<Eigen::Index>(i)) = ref.row(rows[i]);
-  }
-  return Nrmse(a, b, 0);
-}
-
-}  // namespace
 
 DoorMetrics ScoreDoor(const DoorStudyConfig& config, const DoorLog& log) {
   DoorMetrics m;
@@ -76,11 +43,13 @@ DoorMetrics ScoreDoor(const DoorStudyConfig& config, const DoorLog& log) {
     if (std::isnan(m.time_to_unlatch) && latched(K) == 0.0) m.time_to_unlatch = t(K);
     if (std::isnan(m.time_to_open) && door_angle(K) >= config.open_angle) m.time_to_open = t(K);
   }
-  m.tracking_free = MaskedNrmse(q_f, q_l, free);
-  m.tracking_contact = MaskedNrmse(q_f, q_l, contact);
-  m.force_tracking_contact = MaskedNrmse(tau_e_hat, tau_h_hat, contact);
-  m.estimation_contact = MaskedNrmse(tau_e_hat, tau_e_true, contact);
-  m.estimation_body = MaskedNrmse(tau_e_hat, tau_e_true, body);
+  auto in = [](const Eigen::MatrixXd& x, const std::vector<char>& mask) { return SelectRows(x, mask); };
+  m.tracking_free = TrackingNrmse(in(q_f, free), in(q_l, free));
+  m.tracking_contact = TrackingNrmse(in(q_f, contact), in(q_l, contact));
+  m.force_tracking_contact = ForceTrackingNrmse(in(tau_e_hat, contact), in(tau_h_hat, contact));
+  m.force_tracking_free = ForceTrackingNrmse(in(tau_e_hat, free), in(tau_h_hat, free));
+  m.estimation_contact = EstimationNrmse(in(tau_e_hat, contact), in(tau_e_true, contact));
+  m.estimation_body = EstimationNrmse(in(tau_e_hat, body), in(tau_e_true, body));
   return m;
 }
 

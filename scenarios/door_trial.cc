@@ -320,7 +320,8 @@ class DoorHooks final : public LoopHooks {
 
 }  // namespace
 
-DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controller, const DoorRenderRequest& render) {
+DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controller, const DoorRenderRequest& render,
+                     const std::function<void(double)>& progress) {
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
   scene.seed = config.settings.seed;
   for (auto& arm : scene.arms) arm.q_initial = config.settings.start;
@@ -344,9 +345,11 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
     fs::create_directories(render.out_dir);
     hooks.EnableRendering(render.out_dir, render.video);
   }
+  const std::size_t every = static_cast<std::size_t>(std::lround(4.0 / world.control_period()));  // 4 s simulated
   for (std::size_t c = 0; c < cycles; ++c) {
     system.Cycle(&hooks);
     hooks.Rethrow();
+    if (progress && (c + 1) % every == 0) progress(static_cast<double>(c + 1) / cycles);
   }
   hooks.Finish();
   const RunLoop& loop = system.loop();

@@ -5,6 +5,7 @@
 #include <s4c/controller/teleop/joint_hold.h>
 #include <s4c/sim/lockstep_clock.h>
 #include <s4c/scenarios/config.h>
+#include <s4c/scenarios/scoring.h>
 
 #include <Eigen/Cholesky>
 
@@ -197,20 +198,11 @@ void StackBaseRegressor(Regressor& regressor, const BaseParameters& base, const 
 }
 
 JointVector TorqueNrmse(const Eigen::MatrixXd& W_b, const Eigen::VectorXd& tau, const Eigen::VectorXd& pi_b, int n) {
+  // Stacked sample-major, joint-minor: a row-major samples x joints view of each.
+  using RowMajor = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
   const Eigen::VectorXd pred = W_b * pi_b;
   const Eigen::Index m = tau.size() / n;
-  JointVector nrmse(n);
-  for (int j = 0; j < n; ++j) {
-    double se = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (Eigen::Index s = 0; s < m; ++s) {
-      const double t = tau(s * n + j);
-      se += (pred(s * n + j) - t) * (pred(s * n + j) - t);
-      lo = std::min(lo, t);
-      hi = std::max(hi, t);
-    }
-    nrmse(j) = 100.0 * std::sqrt(se / m) / (hi - lo);
-  }
-  return nrmse;
+  return Nrmse(RowMajor(pred.data(), m, n), RowMajor(tau.data(), m, n));
 }
 
 Eigen::VectorXd PlantStandardParameters(const Regressor& regressor, const ArmPlant& plant) {
@@ -257,10 +249,27 @@ ExcitationLimits LimitsOf(const std::string& arm_file, int dof) {
 
 }  // namespace
 
+namespace {
+// Typical costs on the project's 2-core machines, for the ETA only.
+constexpr double kIdentificationWallPerSimulatedSecond = 0.05;
+constexpr double kIdentificationSecondsPerEvaluation = 6e-4;  // excitation optimizer
+constexpr double kIdentificationFeasibleSeconds = 1.0;
+}  // namespace
+
 IdentificationResult RunIdentification(const IdentificationConfig& config,
-                                       const std::function<void(const std::string&)>& progress) {
+                                       const std::function<void(double, const std::string&)>& progress) {
+  // The expected share of each stage, for the progress ETA: the optimizer's budget, the
+  // simulated seconds at the sim's usual pace, and the feasible estimate.
+  const double sim_cost = kIdentificationWallPerSimulatedSecond;
+  const double optimize = std::min(config.excitation.max_seconds,
+                                   kIdentificationSecondsPerEvaluation * config.excitation.max_evaluations),
+               excite = sim_cost * config.duration,
+               fit = config.feasible ? kIdentificationFeasibleSeconds : 0.0,
+               validate = sim_cost * config.validation_duration * config.validation_trajectories;
+  const double total = optimize + excite + fit + validate;
+  double done = 0;
   auto say = [&](const std::string& s) {
-    if (progress) progress(s);
+    if (progress) progress(done / total, s);
   };
   config.processing.Validate();
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
@@ -290,9 +299,14 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
   const ExcitationLimits limits = LimitsOf(setup.arm_file, model.dof());
 
   say("optimizing the excitation (" + std::to_string(r.base.count()) + " base parameters)");
+  const auto optimize_start = std::chrono::steady_clock::now();
   r.excitation = OptimizeExcitation(regressor, r.base, limits, config.excitation, [&](int evals, double cond) {
-    say("  excitation: " + std::to_string(evals) + " evaluations, condition number " + std::to_string(cond));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - optimize_start).count();
+    done = optimize * std::min(1.0, std::max(static_cast<double>(evals) / config.excitation.max_evaluations,
+                                             seconds / config.excitation.max_seconds));
+    say("excitation: " + std::to_string(evals) + " evaluations, condition number " + std::to_string(cond));
   });
+  done = optimize;
 
   auto run = [&](const FourierTrajectory& traj, double duration) {
     sim::SceneConfig s = scene;
@@ -314,6 +328,7 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
   Eigen::MatrixXd W_b;
   Eigen::VectorXd tau;
   StackBaseRegressor(regressor, r.base, data, &W_b, &tau);
+  done += excite;
   say("estimating (OLS by QR, " + std::to_string(W_b.rows()) + " x " + std::to_string(W_b.cols()) + ")");
   const auto t0 = std::chrono::steady_clock::now();
   r.ols = SolveOls(W_b, tau);
@@ -334,7 +349,9 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
         MassMatrixNotPdFraction(model, regressor.FromStandard(r.feasible.pi), 10000, config.seed);
   }
 
+  done = optimize + excite + fit;
   for (int v = 0; v < config.validation_trajectories; ++v) {
+    if (v > 0) done += validate / config.validation_trajectories;
     say("validation trajectory " + std::to_string(v + 1) + " of " + std::to_string(config.validation_trajectories));
     const FourierTrajectory traj =
         RandomTrajectory(limits, config.excitation.harmonics, config.excitation.w_f, config.seed * 7919 + v + 1);
@@ -347,6 +364,8 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
     vr.nrmse_feasible = r.has_feasible ? TorqueNrmse(Wv, vr.tau, r.feasible.pi_b, model.dof()) : vr.nrmse_ols;
     r.validation.push_back(std::move(vr));
   }
+  done = total;
+  say("done");
   return r;
 }
 

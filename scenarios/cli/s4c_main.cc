@@ -5,8 +5,11 @@
 #include <s4c/scenarios/hold_run.h>
 #include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/evaluation.h>
+#include <s4c/scenarios/format.h>
 #include <s4c/scenarios/identification_report.h>
 #include <s4c/scenarios/parameter_file.h>
+#include <s4c/scenarios/progress.h>
+#include <s4c/scenarios/reproduce.h>
 #include <s4c/sim/mjcf_from_urdf.h>
 #include <s4c/sim/offscreen_renderer.h>
 
@@ -28,24 +31,6 @@ using nlohmann::json;
 
 namespace s4c::scenarios {
 namespace {
-
-json ToJson(const JointVector& v) {
-  json a = json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(v(i));
-  return a;
-}
-
-std::string Fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
-}
-
-std::string VecText(const JointVector& v, const char* format = "%.4f") {
-  std::string s;
-  for (int i = 0; i < v.size(); ++i) s += (i ? " " : "") + Fmt(format, v(i));
-  return s;
-}
 
 // --- model selection shared by the `model` commands ---------------------------------------
 
@@ -164,7 +149,7 @@ int ModelInfo(const ModelArgs& args, bool as_json) {
     const Eigen::Vector3d c = I.com();
     std::string names;
     for (const auto& l : model.links())
-      if (l.body == k && l.mass > 0) names += (names.empty() ? "" : ", ") + l.name + " " + Fmt("%.4g kg", l.mass);
+      if (l.body == k && l.mass > 0) names += (names.empty() ? "" : ", ") + l.name + " " + Num(l.mass, 4) + " kg";
     std::printf("  %d  %8.4f kg  com (%.4f, %.4f, %.4f) m  <- %s\n", k + 1, I.mass, c.x(), c.y(), c.z(),
                 names.empty() ? "massless" : names.c_str());
   }
@@ -196,11 +181,11 @@ int ModelId(const ModelArgs& args, const std::string& q_text, const std::string&
     j["model"] = model.name();
     j["urdf"] = urdf_path;
     for (const auto& jt : model.joints()) j["joints"].push_back(jt.name);
-    j["q"] = ToJson(q);
-    j["dq"] = ToJson(dq);
-    j["ddq"] = ToJson(ddq);
-    j["tau"] = ToJson(tau);
-    j["gravity_torque"] = ToJson(g);
+    j["q"] = JsonArray(q);
+    j["dq"] = JsonArray(dq);
+    j["ddq"] = JsonArray(ddq);
+    j["tau"] = JsonArray(tau);
+    j["gravity_torque"] = JsonArray(g);
     j["units"] = {{"q", "rad"}, {"dq", "rad/s"}, {"ddq", "rad/s^2"}, {"tau", "N m"}};
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -281,11 +266,9 @@ int Identify(const std::string& scene, const IdentifyArgs& a) {
     c.feasible = !a.no_feasible;
     c.processing.source = a.source;
     c.seed = a.seed;
-    const auto start = std::chrono::steady_clock::now();
-    results.push_back(RunIdentification(c, [&](const std::string& stage) {
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "[%s %6.1f s] %s\n", arm.c_str(), t, stage.c_str());
-    }));
+    Progress progress("identify " + arm);
+    results.push_back(RunIdentification(c, [&](double fraction, const std::string& stage) { progress.Update(fraction, stage); }));
+    progress.Finish();
     const std::string suffix = results.back().regressor_options.coulomb ? "_coulomb" : "";
     const std::string file = (fs::path(params_dir) / (arm + suffix + ".yaml")).string();
     WriteParameterFile(file, results.back());
@@ -314,11 +297,9 @@ int Evaluate(const std::vector<std::string>& files, const std::string& out, int 
     e.Validate();
     experiments.push_back(e);
   }
-  const EvaluationResult r = RunEvaluation(experiments, out, [](int done, int total, const std::string& label) {
-    std::fprintf(stderr, "\r  %3d/%d %-48s", done, total, label.c_str());
-    std::fflush(stderr);
-  });
-  std::fprintf(stderr, "\n");
+  Progress progress("evaluate");
+  const EvaluationResult r = RunEvaluation(experiments, out, progress.Steps());
+  progress.Finish();
   const std::string note = WriteEvaluationReport(out, r);
   if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
   std::printf("evaluated %zu experiments in %.1f s; wrote %s/report.md, metrics.json, trials/\n", experiments.size(),
@@ -334,11 +315,9 @@ int Door(const std::string& file, const std::string& out, const std::string& con
   if (duration > 0) c.duration = duration;
   if (!camera.empty()) c.render.camera = camera;
   c.Validate();
-  const DoorStudyResult r = RunDoorStudy(c, out, render, [](int done, int total, const std::string& label) {
-    std::fprintf(stderr, "\r  door %d/%d %-12s", done, total, label.c_str());
-    std::fflush(stderr);
-  });
-  std::fprintf(stderr, "\n");
+  Progress progress("door");
+  const DoorStudyResult r = RunDoorStudy(c, out, render, [&](double f, const std::string& l) { progress.Update(f, l); });
+  progress.Finish();
   if (!r.render_note.empty()) std::fprintf(stderr, "note: %s\n", r.render_note.c_str());
   const std::string note = WriteDoorReport(out, c, r);
   if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
@@ -352,132 +331,10 @@ int Sweep(const std::string& file, const std::string& parameter, const std::stri
   const ExperimentConfig e = LoadExperiment(ModelPath(file));
   const JointVector parsed = ParseVector(values_text, "--values");
   std::vector<double> values(parsed.data(), parsed.data() + parsed.size());
-  const auto points = RunSweep(e, controller, parameter, values, magnitude, [](int done, int total) {
-    std::fprintf(stderr, "\r  %d/%d", done, total);
-    std::fflush(stderr);
-  });
-  std::fprintf(stderr, "\n");
-  std::printf("%s", WriteSweepReport(out, e, controller, parameter, points).c_str());
-  return 0;
-}
-
-// The body of the section of a Markdown report under the heading starting with `heading`, up to
-// the next heading of the same level (empty if there is none). Relative links are rewritten to
-// stay valid from the folder above the report's.
-std::string Section(const std::string& file, const std::string& heading) {
-  std::ifstream in(file);
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  const auto at = text.find(heading);
-  if (at == std::string::npos) return "";
-  const std::string level = heading.substr(0, heading.find(' ') + 1);
-  const auto end = text.find("\n" + level, at + heading.size());
-  const auto body = text.find('\n', at) + 1;
-  std::string section = text.substr(body, end == std::string::npos ? std::string::npos : end + 1 - body);
-  const std::string prefix = fs::path(file).parent_path().filename().string() + "/";
-  for (auto link = section.find("]("); link != std::string::npos; link = section.find("](", link + 2))
-    if (section.compare(link + 2, 4, "http") != 0 && section[link + 2] != '/') section.insert(link + 2, prefix);
-  return section;
-}
-
-int Reproduce(const std::string& out, const std::string& only, bool reidentify, bool render) {
-  const std::vector<std::string> steps = SplitList(only);
-  for (const auto& s : steps)
-    if (s != "identify" && s != "evaluate" && s != "door")
-      throw ConfigError("--only: expected identify, evaluate and/or door, found '" + s + "'");
-  auto wanted = [&](const char* s) { return std::find(steps.begin(), steps.end(), s) != steps.end(); };
-  const auto start = std::chrono::steady_clock::now();
-  auto say = [&](const std::string& what) {
-    std::fprintf(stderr, "[reproduce %6.1f s] %s\n",
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), what.c_str());
-  };
-  const fs::path root(out);
-  const fs::path params = root / "identify" / "params";
-  const bool have = fs::exists(params / "leader_coulomb.yaml") && fs::exists(params / "follower_coulomb.yaml") &&
-                    fs::exists(params / "leader.yaml") && fs::exists(params / "follower.yaml");
-  if (wanted("identify")) {
-    if (have && !reidentify) {
-      say("identification: reusing " + params.string() + " (--reidentify to run it again)");
-    } else {
-      fs::create_directories(params);
-      IdentifyArgs a;
-      a.params_dir = params.string();
-      say("identification, viscous friction (the paper's model, Table I)");
-      a.out = (root / "identify").string();
-      Identify("scenes/teleop.yaml", a);
-      say("identification, viscous and Coulomb friction (the controllers keep its viscous part)");
-      a.terms = "viscous,coulomb";
-      a.out = (root / "identify" / "coulomb").string();
-      Identify("scenes/teleop.yaml", a);
-    }
-  }
-  const bool own = fs::exists(params / "leader_coulomb.yaml") && fs::exists(params / "follower_coulomb.yaml");
-  const std::string parameters_dir = own ? params.string() : "";
-  if (!own) say("controllers use the shipped parameters in models/ident (no identification in " + out + ")");
-  if (wanted("evaluate")) {
-    say("transparency evaluation: free motion (Cf 0.5 and 0.3) and hard contact, six controllers");
-    Evaluate({"scenarios/free_motion.yaml", "scenarios/free_motion_cf0.3.yaml", "scenarios/hard_contact.yaml"},
-             (root / "evaluate").string(), 0, 0, "", parameters_dir);
-  }
-  if (wanted("door")) {
-    say(std::string("door opening, six controllers") + (render ? ", with renders" : ""));
-    Door("scenarios/door.yaml", (root / "door").string(), "", 0, render, "", parameters_dir);
-  }
-  // One report: each result next to the paper's claim, linking to the full reports.
-  std::ostringstream md;
-  md << "# s4c: the paper, reproduced in the sim\n\n"
-     << "Noohian et al., *Sensorless Four-Channel Control Architecture Using Inverse Dynamics Modeling for "
-        "Human-Scale Bilateral Teleoperation*, rerun on the simulated WAMs by `s4c reproduce`. Full reports: "
-        "[identification](identify/report.md), [transparency evaluation](evaluate/report.md), [door](door/report.md). "
-        "Controllers' parameters: "
-     << (own ? "identified in this run (`identify/params/`)" : "the shipped `models/ident/`") << ".\n\n";
-  const std::string ident = (root / "identify" / "report.md").string();
-  if (fs::exists(ident)) {
-    const std::string t1 = Section(ident, "## Table I");
-    md << "## Identification (Table I)\n\n**Paper:** validation NRMSE per joint 2.3-5.7 % on five trajectories, "
-          "viscous friction only.\n\n"
-       << t1 << "\nWhere the sim differs: `docs/identification.md` (J1's "
-          "dry friction, which a viscous-only model cannot fit; the Coulomb-aware fit brings it down).\n\n";
-  }
-  const std::string eval = (root / "evaluate" / "report.md").string();
-  if (fs::exists(eval)) {
-    const std::string t3 = Section(eval, "## Table III");
-    const std::string claims = Section(eval, "## The paper's findings");
-    md << "## External-torque estimation (Table III)\n\n**Paper:** estimation NRMSE mostly 1-13 %.\n\n"
-       << t3
-       << "\n## Transparency\n\n**Paper:** 4c-DC best in free-motion tracking, leader impedance and Z11; force "
-          "feedback doubles Z11; Cf = 0.5 passive, Cf = 1 unstable.\n\n"
-       << claims
-       << "\n![tracking](evaluate/free_motion_cf0.3_tracking_nrmse.png)\n![impedance](evaluate/free_motion_cf0.3_leader_impedance.png)\n"
-          "![z11](evaluate/hard_contact_z11.png)\n\n";
-  }
-  const std::string door = (root / "door" / "report.md").string();
-  if (fs::exists(door)) {
-    const std::string outcome = Section(door, "## Task outcome");
-    const std::string against = Section(door, "## Against the paper");
-    md << "## Door opening\n\n**Paper:** the operator opens a door through the follower, with contact at the end "
-          "effector and along the links; 4c-DC tracks position and force best in both phases.\n\n"
-       << outcome
-       << against
-       << "\n![door 4c-DC](door/door_4c-DC.png)\n\n";
-    // 4c-DC's key frames, event by event, from every camera that rendered them.
-    const fs::path renders = root / "door" / "renders";
-    for (const std::string event : {"approach", "handle", "contact", "open"}) {
-      std::vector<std::string> frames;
-      if (fs::exists(renders))
-        for (const auto& f : fs::directory_iterator(renders)) {
-          const std::string name = f.path().filename().string();
-          if (name.rfind("4c-DC_" + event, 0) == 0 && f.path().extension() == ".png") frames.push_back(name);
-        }
-      std::sort(frames.begin(), frames.end());
-      for (const auto& f : frames) md << "![" << event << "](door/renders/" << f << ") ";
-    }
-    md << "\n\n";
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  md << "Wall time of this run: " << std::lround(wall) << " s.\n";
-  fs::create_directories(root);
-  std::ofstream(root / "report.md") << md.str();
-  say("wrote " + (root / "report.md").string());
+  Progress progress("sweep " + parameter);
+  const auto points = RunSweep(e, controller, parameter, values, magnitude, progress.Count(parameter));
+  progress.Finish();
+  std::printf("%s", WriteSweepReport(out, e, controller, parameter, points, magnitude).c_str());
   return 0;
 }
 
@@ -535,11 +392,11 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
   for (int i = 0; i < world.arm_count(); ++i) logs.emplace_back(world.arm(i).dof(), cycles);
   std::fprintf(stderr, "s4c run: %s, %d arms holding their home pose for %.1f s\n", scene_path.c_str(),
                world.arm_count(), duration);
+  Progress progress("run");
   const HoldRunResult result = RunHold(world, duration, &logs, [&](double f) {
-    std::fprintf(stderr, "\r  %5.1f %%  t = %.1f s", 100 * f, world.time());
-    std::fflush(stderr);
+    progress.Update(f, "t = " + Num(world.time(), 1, 'f') + " s");
   });
-  std::fprintf(stderr, "\n");
+  progress.Finish();
   sim::WritePng((fs::path(out_dir) / "end.png").string(), renderer.Render(world.data(), args.camera));
 
   json metrics;
@@ -557,11 +414,11 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
     const auto& name = world.arm(i).name();
     const std::string csv = (fs::path(out_dir) / (name + ".csv")).string();
     WriteCsv(logs[i].log(), csv);
-    metrics["arms"][name]["max_hold_error_rad"] = ToJson(result.max_error[i]);
+    metrics["arms"][name]["max_hold_error_rad"] = JsonArray(result.max_error[i]);
     metrics["arms"][name]["log"] = name + ".csv";
     const bool ok = result.max_error[i].maxCoeff() < 1e-3;
     all_ok = all_ok && ok;
-    table += "| " + name + " | " + VecText(result.max_error[i] * 1e3, "%.3f") + " | " + (ok ? "yes" : "**no**") + " |\n";
+    table += "| " + name + " | " + Nums(result.max_error[i] * 1e3, 3, 'f') + " | " + (ok ? "yes" : "**no**") + " |\n";
   }
   std::ofstream(fs::path(out_dir) / "metrics.json") << metrics.dump(2) << "\n";
   std::ofstream report(fs::path(out_dir) / "report.md");
@@ -572,8 +429,8 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
             "encoder and torque quantization, torque noise).\n\n"
          << "| arm | max hold error per joint [mrad] | within 1 mrad |\n|---|---|---|\n"
          << table << "\n"
-         << "Simulated " << result.simulated_seconds << " s in " << Fmt("%.3f", result.wall_seconds)
-         << " s wall (" << Fmt("%.0f", result.simulated_seconds / result.wall_seconds)
+         << "Simulated " << result.simulated_seconds << " s in " << Num(result.wall_seconds, 3, 'f')
+         << " s wall (" << Num(result.simulated_seconds / result.wall_seconds, 0, 'f')
          << "x real time), " << world.substeps() << " physics substeps per 2 ms control period, "
          << result.faults << " faults, " << result.warnings << " MuJoCo warnings.\n\n"
          << "![start](start.png) ![end](end.png)\n\n"
@@ -698,11 +555,11 @@ int main(int argc, char** argv) {
 
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "main job: identification, transparency evaluation and door study, figures, renders, one report");
-  std::string repro_out = "results", repro_only = "identify,evaluate,door";
-  bool repro_reidentify = false, repro_no_render = false;
-  reproduce->add_option("--out", repro_out, "results folder")->capture_default_str();
-  reproduce->add_option("--only", repro_only, "comma-separated parts: identify, evaluate, door")->capture_default_str();
-  reproduce->add_flag("--reidentify", repro_reidentify, "identify again even if <out>/identify/params holds parameters");
+  ReproduceOptions repro;
+  bool repro_no_render = false;
+  reproduce->add_option("--out", repro.out, "results folder")->capture_default_str();
+  reproduce->add_option("--only", repro.only, "comma-separated parts: identify, evaluate, door, sweep")->capture_default_str();
+  reproduce->add_flag("--reidentify", repro.reidentify, "identify again even if <out>/identify/params holds parameters");
   reproduce->add_flag("--no-render", repro_no_render, "no key frames or videos");
 
   CLI11_PARSE(app, argc, argv);
@@ -712,7 +569,10 @@ int main(int argc, char** argv) {
     if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix, mjcf_fragment);
     if (base_params->parsed()) return BaseParams(base_args, terms, base_json);
     if (identify->parsed()) return Identify(identify_scene.scene, ia);
-    if (reproduce->parsed()) return Reproduce(repro_out, repro_only, repro_reidentify, !repro_no_render);
+    if (reproduce->parsed()) {
+      repro.render = !repro_no_render;
+      return Reproduce(repro);
+    }
     if (door->parsed()) return Door(door_file, door_out, door_controllers, door_duration, !door_no_render, door_camera);
     if (sweep->parsed()) return Sweep(sweep_file, sweep_param, sweep_values, sweep_controller, sweep_magnitude, sweep_out);
     if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_trials, eval_duration, eval_controllers);

@@ -1,6 +1,14 @@
 #include <s4c/controller/common.h>
 
+#include <cstdio>
+
 namespace s4c {
+
+std::string FormatNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.10g", v);
+  return buf;
+}
 
 const char* ToString(Status s) noexcept {
   switch (s) {

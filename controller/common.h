@@ -55,6 +55,33 @@ class ConfigError : public Error {
   using Error::Error;
 };
 
+/// `v` for messages, as a person would write it: "1.5", "0.0005", "1e+06", "nan".
+std::string FormatNumber(double v);
+
+/// A ConfigError about one field of a configuration struct, thrown by the struct's Validate.
+/// `field` is the field's address, so that whoever filled the struct (a file loader, the command
+/// line) can say where the value came from: the YAML reader (controller/io/archive.h) remembers
+/// the file, line and key of every field it read. what() is "<name>[<element>]: <problem>",
+/// e.g. "pid: kd[2]: expected a value >= 0 at J3, found -1".
+class FieldError : public ConfigError {
+ public:
+  FieldError(const void* field, const std::string& name, const std::string& problem, int element = -1)
+      : ConfigError(name + (element >= 0 ? "[" + std::to_string(element) + "]" : "") + ": " + problem),
+        field_(field),
+        problem_(problem),
+        element_(element) {}
+  const void* field() const noexcept { return field_; }
+  /// What is wrong, without the field's name: "expected 0..1, found 1.5".
+  const std::string& problem() const noexcept { return problem_; }
+  /// The entry of a list field the problem is about, or -1.
+  int element() const noexcept { return element_; }
+
+ private:
+  const void* field_;
+  std::string problem_;
+  int element_;
+};
+
 /// Clamps each entry of `v` to [-limit, limit] (same sizes); kLimit if any was clamped, else
 /// kOk. Real-time safe.
 inline Status Saturate(JointVector* v, const JointVector& limit) noexcept {

@@ -17,12 +17,12 @@ ArmPlant ArmPlant::Ideal(int dof) {
 void ArmPlant::Validate(int dof, const std::string& where) const {
   auto check = [&](const JointVector& v, const char* field) {
     if (v.size() != dof)
-      throw ConfigError(where + ": " + field + ": expected " + std::to_string(dof) +
-                        " values (one per controlled joint), found " + std::to_string(v.size()));
+      throw FieldError(&v, where + ": " + field,
+                       "expected " + std::to_string(dof) + " values (one per controlled joint), found " +
+                           std::to_string(v.size()));
     for (int i = 0; i < dof; ++i)
       if (!std::isfinite(v(i)) || v(i) < 0)
-        throw ConfigError(where + ": " + field + "[" + std::to_string(i) +
-                          "]: expected a finite value >= 0, found " + std::to_string(v(i)));
+        throw FieldError(&v, where + ": " + field, "expected a finite value >= 0, found " + FormatNumber(v(i)), i);
   };
   check(armature, "armature");
   check(viscous, "viscous");
@@ -34,17 +34,17 @@ void ArmPlant::Validate(int dof, const std::string& where) const {
   check(torque_noise, "torque_noise");
   check(hold_damping, "hold_damping");
   if (offset.size() != dof || !offset.allFinite())
-    throw ConfigError(where + ": offset: expected " + std::to_string(dof) + " finite values");
+    throw FieldError(&offset, where + ": offset", "expected " + std::to_string(dof) + " finite values");
   for (int i = 0; i < dof; ++i)
     if (stiction(i) < coulomb(i))
-      throw ConfigError(where + ": stiction[" + std::to_string(i) + "]: expected >= coulomb (" +
-                        std::to_string(coulomb(i)) + "), found " + std::to_string(stiction(i)));
+      throw FieldError(&stiction, where + ": stiction",
+                       "expected >= coulomb (" + FormatNumber(coulomb(i)) + "), found " + FormatNumber(stiction(i)), i);
   if (!(stribeck_velocity > 0) || !std::isfinite(stribeck_velocity))
-    throw ConfigError(where + ": stribeck_velocity: expected > 0, found " +
-                      std::to_string(stribeck_velocity));
+    throw FieldError(&stribeck_velocity, where + ": stribeck_velocity",
+                     "expected > 0, found " + FormatNumber(stribeck_velocity));
   if (!(velocity_cutoff > 0) || !std::isfinite(velocity_cutoff))
-    throw ConfigError(where + ": velocity_cutoff: expected > 0 rad/s, found " +
-                      std::to_string(velocity_cutoff));
+    throw FieldError(&velocity_cutoff, where + ": velocity_cutoff",
+                     "expected > 0 rad/s, found " + FormatNumber(velocity_cutoff));
 }
 
 }  // namespace s4c

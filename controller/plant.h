@@ -31,7 +31,25 @@ struct ArmPlant {
 
   /// A plant with no friction, no armature, no quantization and no noise (the rigid body only).
   static ArmPlant Ideal(int dof);
-  /// Throws ConfigError naming `where` and the field if a size differs from dof, a value is
+
+  /// One arm's block of a plant file (models/scenes/*_plant.yaml); vectors have one entry per
+  /// controlled joint.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("armature", &armature);                      // [kg m^2]
+    a->Visit("viscous", &viscous);                        // F_v [N m s/rad]
+    a->Visit("coulomb", &coulomb);                        // F_c [N m]
+    a->Visit("stiction", &stiction);                      // F_s [N m]; default: coulomb
+    a->Visit("stribeck_velocity", &stribeck_velocity);    // v_s [rad/s]
+    a->Visit("offset", &offset);                          // [N m]
+    a->Visit("encoder_resolution", &encoder_resolution);  // [rad]; 0 = exact
+    a->Visit("torque_resolution", &torque_resolution);    // [N m]; 0 = exact
+    a->Visit("torque_limit", &torque_limit);              // [N m]; 0 = the URDF effort limit
+    a->Visit("torque_noise", &torque_noise);              // std [N m]
+    a->Visit("hold_damping", &hold_damping);              // [N m s/rad]
+    a->Visit("velocity_cutoff", &velocity_cutoff);        // [rad/s]
+  }
+  /// Throws FieldError (its name prefixed by `where`) if a size differs from dof, a value is
   /// negative or NaN, or stiction < coulomb.
   void Validate(int dof, const std::string& where) const;
 };

@@ -1,12 +1,15 @@
 #include <s4c/sim/door.h>
 
+#include <cmath>
 #include <cstdio>
 
 namespace s4c::sim {
 
 void DoorConfig::Validate() const {
-  if (!(release_angle > 0)) throw ConfigError("door: release_angle: expected > 0 rad");
-  if (!(play > 0)) throw ConfigError("door: play: expected > 0 rad");
+  if (!(release_angle > 0) || !std::isfinite(release_angle))
+    throw FieldError(&release_angle, "door: release_angle", "expected > 0 rad, found " + FormatNumber(release_angle));
+  if (!(play > 0) || !std::isfinite(play))
+    throw FieldError(&play, "door: play", "expected > 0 rad, found " + FormatNumber(play));
 }
 
 Door::Door(World& world, const DoorConfig& config) : world_(world), config_(config) {

@@ -18,7 +18,15 @@ struct DoorConfig {
   std::string handle_joint = "door_handle";
   double release_angle = 0.45;  ///< handle angle that retracts the bolt [rad]
   double play = 0.005;          ///< door travel the engaged bolt allows [rad]
-  /// Throws ConfigError on a non-positive angle.
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("hinge_joint", &hinge_joint);      // MJCF joint of the panel
+    a->Visit("handle_joint", &handle_joint);    // MJCF joint of the lever handle
+    a->Visit("release_angle", &release_angle);  // [rad] of handle travel
+    a->Visit("play", &play);                    // [rad]
+  }
+  /// Throws FieldError on a non-positive angle.
   void Validate() const;
 };
 

@@ -32,14 +32,16 @@ void AddToVfs(mjVFS* vfs, const std::string& name, const std::string& text) {
 void SceneConfig::Validate() const {
   if (mjcf_path.empty()) throw ConfigError("scene: mjcf: no scene file given");
   if (!(control_period > 0) || !std::isfinite(control_period))
-    throw ConfigError("scene: control_period: expected > 0 s, found " + std::to_string(control_period));
+    throw FieldError(&control_period, "scene: control_period", "expected > 0 s, found " + FormatNumber(control_period));
   if (!(timestep > 0) || timestep > control_period)
-    throw ConfigError("scene: timestep: expected 0 < timestep <= control_period (" +
-                      std::to_string(control_period) + " s), found " + std::to_string(timestep));
+    throw FieldError(&timestep, "scene: timestep",
+                     "expected 0 < timestep <= control_period (" + FormatNumber(control_period) + " s), found " +
+                         FormatNumber(timestep));
   const double n = control_period / timestep;
   if (std::fabs(n - std::round(n)) > 1e-9)
-    throw ConfigError("scene: timestep " + std::to_string(timestep) +
-                      " s does not divide the control period " + std::to_string(control_period) + " s");
+    throw FieldError(&timestep, "scene: timestep",
+                     FormatNumber(timestep) + " s does not divide the control period " +
+                         FormatNumber(control_period) + " s");
   std::set<std::string> names;
   for (const auto& a : arms) {
     if (a.name.empty()) throw ConfigError("scene: arms: an arm has no name");

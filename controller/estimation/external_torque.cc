@@ -6,8 +6,11 @@
 namespace s4c {
 
 void AccelerationEstimatorConfig::Validate() const {
-  if (!(derivative_bandwidth > 0) || !(low_pass > 0))
-    throw ConfigError("acceleration estimator: derivative_bandwidth and low_pass must be > 0 rad/s");
+  if (!(derivative_bandwidth > 0) || !std::isfinite(derivative_bandwidth))
+    throw FieldError(&derivative_bandwidth, "acceleration estimator: derivative_bandwidth",
+                     "expected > 0 rad/s, found " + FormatNumber(derivative_bandwidth));
+  if (!(low_pass > 0) || !std::isfinite(low_pass))
+    throw FieldError(&low_pass, "acceleration estimator: low_pass", "expected > 0 rad/s, found " + FormatNumber(low_pass));
 }
 
 AccelerationEstimator::AccelerationEstimator(const AccelerationEstimatorConfig& c, double period, int dof)
@@ -26,9 +29,13 @@ const JointVector& AccelerationEstimator::Step(const JointVector& dq) noexcept {
 void EstimatorConfig::Validate() const {
   acceleration.Validate();
   if (!(acceleration_scale >= 0) || acceleration_scale > 1)
-    throw ConfigError("estimator: acceleration_scale: expected 0..1, found " + std::to_string(acceleration_scale));
-  if (!(output_low_pass >= 0)) throw ConfigError("estimator: output_low_pass: expected >= 0 rad/s (0 disables)");
-  if (!(observer_gain > 0)) throw ConfigError("estimator: observer_gain: expected > 0 1/s");
+    throw FieldError(&acceleration_scale, "estimator: acceleration_scale",
+                     "expected alpha in 0..1, found " + FormatNumber(acceleration_scale));
+  if (!(output_low_pass >= 0) || !std::isfinite(output_low_pass))
+    throw FieldError(&output_low_pass, "estimator: output_low_pass",
+                     "expected >= 0 rad/s (0 disables), found " + FormatNumber(output_low_pass));
+  if (!(observer_gain > 0) || !std::isfinite(observer_gain))
+    throw FieldError(&observer_gain, "estimator: observer_gain", "expected > 0 1/s, found " + FormatNumber(observer_gain));
 }
 
 ExternalTorqueEstimator::ExternalTorqueEstimator(const RobotModel& model, const DynamicParameters& params,

@@ -12,6 +12,9 @@
 
 #include <s4c/controller/estimation/filters.h>
 #include <s4c/controller/model/dynamics.h>
+#include <s4c/controller/serialize.h>
+
+#include <array>
 
 namespace s4c {
 
@@ -20,6 +23,13 @@ namespace s4c {
 struct AccelerationEstimatorConfig {
   double derivative_bandwidth = 25.0;  ///< [rad/s]
   double low_pass = 50.0;              ///< [rad/s]
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("derivative_bandwidth", &derivative_bandwidth);  // a [rad/s]
+    a->Visit("low_pass", &low_pass);                          // [rad/s]
+  }
+  /// Throws FieldError on a bandwidth that is not > 0.
   void Validate() const;
 };
 
@@ -37,6 +47,10 @@ class AccelerationEstimator {
 
 /// Which estimator an arm side runs.
 enum class EstimatorKind { kInverseDynamics, kMomentumObserver };
+/// "inverse_dynamics" (eq. 23) or "momentum_observer".
+constexpr std::array<EnumName<EstimatorKind>, 2> NamesOf(EstimatorKind) {
+  return {{{EstimatorKind::kInverseDynamics, "inverse_dynamics"}, {EstimatorKind::kMomentumObserver, "momentum_observer"}}};
+}
 
 struct EstimatorConfig {
   EstimatorKind kind = EstimatorKind::kInverseDynamics;
@@ -44,6 +58,16 @@ struct EstimatorConfig {
   AccelerationEstimatorConfig acceleration;
   double output_low_pass = 180.0;       ///< [rad/s]; 0 disables
   double observer_gain = 50.0;          ///< momentum observer bandwidth K_O [1/s]
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("kind", &kind);                              // inverse_dynamics or momentum_observer
+    a->Visit("acceleration_scale", &acceleration_scale);  // alpha, 0..1
+    a->Visit("acceleration", &acceleration);              // the acceleration estimate's filters
+    a->Visit("output_low_pass", &output_low_pass);        // [rad/s]; 0 disables
+    a->Visit("observer_gain", &observer_gain);            // K_O [1/s]
+  }
+  /// Throws FieldError naming the field.
   void Validate() const;
 };
 

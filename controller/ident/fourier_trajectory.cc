@@ -1,6 +1,7 @@
 #include <s4c/controller/ident/fourier_trajectory.h>
 
 #include <cmath>
+#include <utility>
 #include <string>
 
 namespace s4c {
@@ -51,16 +52,23 @@ void FourierTrajectory::Validate() const {
 }
 
 void ExcitationLimits::Validate(int dof) const {
-  if (lower.size() != dof || upper.size() != dof || velocity.size() != dof || acceleration.size() != dof)
-    throw ConfigError("excitation limits: expected " + std::to_string(dof) +
-                      " values for lower, upper, velocity and acceleration");
+  for (auto [v, name] : {std::pair{&lower, "lower"}, std::pair{&upper, "upper"}, std::pair{&velocity, "velocity"},
+                         std::pair{&acceleration, "acceleration"}})
+    if (v->size() != dof)
+      throw FieldError(v, std::string("excitation limits: ") + name,
+                       "expected " + std::to_string(dof) + " values, found " + std::to_string(v->size()));
   for (int i = 0; i < dof; ++i) {
     if (!(lower(i) < upper(i)))
-      throw ConfigError("excitation limits: joint " + std::to_string(i + 1) + ": lower " +
-                        std::to_string(lower(i)) + " must be below upper " + std::to_string(upper(i)));
-    if (!(velocity(i) > 0) || !(acceleration(i) > 0))
-      throw ConfigError("excitation limits: joint " + std::to_string(i + 1) +
-                        ": velocity and acceleration bounds must be > 0");
+      throw FieldError(&lower, "excitation limits: lower",
+                       "joint " + std::to_string(i + 1) + ": lower " + FormatNumber(lower(i)) +
+                           " must be below upper " + FormatNumber(upper(i)),
+                       i);
+    if (!(velocity(i) > 0))
+      throw FieldError(&velocity, "excitation limits: velocity",
+                       "joint " + std::to_string(i + 1) + ": expected > 0, found " + FormatNumber(velocity(i)), i);
+    if (!(acceleration(i) > 0))
+      throw FieldError(&acceleration, "excitation limits: acceleration",
+                       "joint " + std::to_string(i + 1) + ": expected > 0, found " + FormatNumber(acceleration(i)), i);
   }
 }
 

@@ -5,6 +5,7 @@
 // safe; the optimizer that chooses the coefficients is in excitation.h.
 
 #include <s4c/controller/common.h>
+#include <s4c/controller/serialize.h>
 
 #include <Eigen/Core>
 
@@ -34,6 +35,16 @@ struct ExcitationLimits {
   JointVector lower, upper;  ///< position range [rad]
   JointVector velocity;      ///< |dq| bound [rad/s]
   JointVector acceleration;  ///< |ddq| bound [rad/s^2]
+
+  /// The `excitation:` block of an arm file; each bound is required, one entry per joint.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("lower", &lower, kRequired);                // [rad]
+    a->Visit("upper", &upper, kRequired);                // [rad]
+    a->Visit("velocity", &velocity, kRequired);          // [rad/s]
+    a->Visit("acceleration", &acceleration, kRequired);  // [rad/s^2]
+  }
+  /// Throws FieldError naming the bound.
   void Validate(int dof) const;
 };
 

@@ -5,41 +5,29 @@
 namespace s4c {
 
 namespace {
-constexpr struct {
-  Architecture a;
-  const char* name;
-} kNames[] = {{Architecture::k2cGC, "2c-GC"},       {Architecture::k2cDC, "2c-DC"},
-              {Architecture::k4cGC, "4c-GC"},       {Architecture::k4cDC, "4c-DC"},
-              {Architecture::k2cGCFF, "2c-GC-FF"}, {Architecture::k2cGCLFB, "2c-GC-LFB"}};
-
 bool FourChannel(Architecture a) { return a == Architecture::k4cGC || a == Architecture::k4cDC; }
 bool DynamicsCompensated(Architecture a) { return a == Architecture::k2cDC || a == Architecture::k4cDC; }
 }  // namespace
 
 Architecture ParseArchitecture(const std::string& name) {
-  std::string names;
-  for (const auto& n : kNames) {
-    if (name == n.name) return n.a;
-    names += (names.empty() ? "" : ", ") + std::string(n.name);
-  }
-  throw ConfigError("controller: unknown architecture '" + name + "' (expected one of " + names + ")");
+  Architecture a;
+  if (!TryParseEnum(name, &a))
+    throw ConfigError("controller: unknown architecture '" + name + "' (expected one of " +
+                      EnumNameList<Architecture>() + ")");
+  return a;
 }
 
-const char* ToString(Architecture a) noexcept {
-  for (const auto& n : kNames)
-    if (n.a == a) return n.name;
-  return "unknown";
-}
+const char* ToString(Architecture a) noexcept { return EnumToString(a); }
 
 void ArmSideConfig::Validate(int dof) const {
   gains.Validate(dof);
   if (!(force_gain >= 0) || force_gain > 1)
-    throw ConfigError("controller: force_gain (Cf): expected 0..1, found " + std::to_string(force_gain));
+    throw FieldError(&force_gain, "controller: force_gain", "expected Cf in 0..1, found " + FormatNumber(force_gain));
   if (!(assist_gain >= 0) || assist_gain > 1)
-    throw ConfigError("controller: assist_gain (K): expected 0..1, found " + std::to_string(assist_gain));
-  if (!(link_timeout > 0)) throw ConfigError("controller: link_timeout: expected > 0 s");
+    throw FieldError(&assist_gain, "controller: assist_gain", "expected K in 0..1, found " + FormatNumber(assist_gain));
+  if (!(link_timeout > 0) || !std::isfinite(link_timeout))
+    throw FieldError(&link_timeout, "controller: link_timeout", "expected > 0 s, found " + FormatNumber(link_timeout));
   estimator.Validate();
-  supervisor.Validate(dof);
 }
 
 ArmSide::ArmSide(const RobotModel& model, const DynamicParameters& params, const ArmSideConfig& config,

@@ -26,7 +26,9 @@
 #include <s4c/controller/teleop/joint_pid.h>
 #include <s4c/controller/teleop/link.h>
 #include <s4c/controller/teleop/supervisor.h>
+#include <s4c/controller/serialize.h>
 
+#include <array>
 #include <string>
 
 namespace s4c {
@@ -35,8 +37,22 @@ enum class Role { kLeader, kFollower };
 enum class Architecture { k2cGC, k2cDC, k4cGC, k4cDC, k2cGCFF, k2cGCLFB };
 enum class FeedForwardAt { kOtherArm, kOwnArm };
 
-/// "2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB". Throws ConfigError listing the
-/// names on an unknown one.
+/// The architectures' names: "2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB".
+constexpr std::array<EnumName<Architecture>, 6> NamesOf(Architecture) {
+  return {{{Architecture::k2cGC, "2c-GC"},
+           {Architecture::k2cDC, "2c-DC"},
+           {Architecture::k4cGC, "4c-GC"},
+           {Architecture::k4cDC, "4c-DC"},
+           {Architecture::k2cGCFF, "2c-GC-FF"},
+           {Architecture::k2cGCLFB, "2c-GC-LFB"}}};
+}
+/// "other" (eq. 26: each model at the other arm's state) or "own" (the paper's group's code).
+constexpr std::array<EnumName<FeedForwardAt>, 2> NamesOf(FeedForwardAt) {
+  return {{{FeedForwardAt::kOtherArm, "other"}, {FeedForwardAt::kOwnArm, "own"}}};
+}
+
+/// The architecture called `name` (NamesOf). Throws ConfigError listing the names on an
+/// unknown one.
 Architecture ParseArchitecture(const std::string& name);
 const char* ToString(Architecture a) noexcept;
 
@@ -44,14 +60,29 @@ struct ArmSideConfig {
   Role role = Role::kLeader;
   Architecture architecture = Architecture::k4cDC;
   PidGains gains = PidGains::PaperTableII();
-  double force_gain = 0.5;   ///< Cf of the four-channel architectures
-  double assist_gain = 0.75; ///< K of 2c-GC-FF and 2c-GC-LFB
+  double force_gain = 0.5;   ///< Cf of the four-channel architectures, 0..1
+  double assist_gain = 0.75; ///< K of 2c-GC-FF and 2c-GC-LFB, 0..1
   FeedForwardAt feedforward_at = FeedForwardAt::kOtherArm;
   EstimatorConfig estimator;
   double link_timeout = 0.020;  ///< [s]
+  /// The safety limits; the bilateral system fills them from the arm's model when empty.
+  /// SafetySupervisor validates them.
   SupervisorConfig supervisor;
-  /// Throws ConfigError naming the field (gains of the wrong length or sign, Cf outside [0, 1],
-  /// non-positive timeout, ...).
+
+  /// The `controller:` block of a scenario file. Role and architecture are set by whoever runs
+  /// the side (the scenario names the architectures in `controllers:`), the supervisor's
+  /// limits come from the arm's model.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("force_gain", &force_gain);          // Cf, 0..1
+    a->Visit("assist_gain", &assist_gain);        // K of 2c-GC-FF / 2c-GC-LFB, 0..1
+    a->Visit("gains", &gains);                    // position PID (default: Table II)
+    a->Visit("feedforward_at", &feedforward_at);  // other (eq. 26) or own
+    a->Visit("estimator", &estimator);            // external-torque estimator
+    a->Visit("link_timeout", &link_timeout);      // [s] without a message before unlinking
+  }
+  /// Throws FieldError naming the field (gains of the wrong length or sign, Cf outside [0, 1],
+  /// non-positive timeout, ...); the estimator and gains by their own Validate.
   void Validate(int dof) const;
 };
 

@@ -22,13 +22,13 @@ PidGains PidGains::PaperTableII() {
 
 void PidGains::Validate(int dof) const {
   auto check = [dof](const JointVector& v, const char* name) {
+    const std::string field = std::string("pid: ") + name;
     if (v.size() != dof)
-      throw ConfigError(std::string("pid: ") + name + ": expected " + std::to_string(dof) +
-                        " values, found " + std::to_string(v.size()));
+      throw FieldError(&v, field, "expected " + std::to_string(dof) + " values, found " + std::to_string(v.size()));
     for (int i = 0; i < v.size(); ++i) {
       if (std::isnan(v(i)) || v(i) < 0)
-        throw ConfigError(std::string("pid: ") + name + "[" + std::to_string(i) +
-                          "]: expected a value >= 0, found " + std::to_string(v(i)));
+        throw FieldError(&v, field,
+                         "expected a value >= 0 at J" + std::to_string(i + 1) + ", found " + FormatNumber(v(i)), i);
     }
   };
   check(kp, "kp");

@@ -20,7 +20,16 @@ struct PidGains {
   /// The paper's Table II gains for J1-J4 (both arms), with the position-loop limits of the
   /// paper's group (50/80/50/30 N m) and the integrators bounded to the same values.
   static PidGains PaperTableII();
-  /// Throws ConfigError naming the field if sizes differ from `dof` or a value is negative or NaN.
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("kp", &kp);                              // [N m / rad], one per joint
+    a->Visit("ki", &ki);                              // [N m / (rad s)]
+    a->Visit("kd", &kd);                              // [N m s / rad]
+    a->Visit("integrator_limit", &integrator_limit);  // [N m]
+    a->Visit("output_limit", &output_limit);          // [N m]
+  }
+  /// Throws FieldError naming the field if sizes differ from `dof` or a value is negative or NaN.
   void Validate(int dof) const;
 };
 

@@ -5,12 +5,16 @@
 namespace s4c {
 
 void LinkConfig::Validate() const {
-  if (delay_cycles < 0 || jitter_cycles < 0)
-    throw ConfigError("link: delay_cycles and jitter_cycles must be >= 0");
+  if (delay_cycles < 0)
+    throw FieldError(&delay_cycles, "link: delay_cycles", "expected >= 0, found " + std::to_string(delay_cycles));
+  if (jitter_cycles < 0)
+    throw FieldError(&jitter_cycles, "link: jitter_cycles", "expected >= 0, found " + std::to_string(jitter_cycles));
   if (delay_cycles + jitter_cycles >= InProcessChannel::kCapacity)
-    throw ConfigError("link: delay + jitter of " + std::to_string(delay_cycles + jitter_cycles) +
-                      " cycles exceeds the queue of " + std::to_string(InProcessChannel::kCapacity));
-  if (!(loss >= 0.0) || !(loss < 1.0)) throw ConfigError("link: loss: expected 0 <= loss < 1, found " + std::to_string(loss));
+    throw FieldError(&delay_cycles, "link: delay_cycles",
+                     "delay + jitter of " + std::to_string(delay_cycles + jitter_cycles) +
+                         " cycles exceeds the queue of " + std::to_string(InProcessChannel::kCapacity));
+  if (!(loss >= 0.0) || !(loss < 1.0))
+    throw FieldError(&loss, "link: loss", "expected 0 <= loss < 1, found " + FormatNumber(loss));
 }
 
 InProcessChannel::InProcessChannel(const LinkConfig& config) : config_(config), rng_(config.seed) {

@@ -28,7 +28,16 @@ struct LinkConfig {
   int jitter_cycles = 0;       ///< extra delay drawn uniformly from 0..jitter_cycles
   double loss = 0.0;           ///< probability that a message is lost
   std::uint64_t seed = 1;
-  /// Throws ConfigError on negative values, loss outside [0, 1), or a delay beyond the queue.
+
+  /// The `link:` block of a scenario file.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("delay_cycles", &delay_cycles);    // [control periods], one way
+    a->Visit("jitter_cycles", &jitter_cycles);  // [control periods], uniform 0..jitter
+    a->Visit("loss", &loss);                    // probability, 0 <= loss < 1
+    a->Visit("seed", &seed);                    // of the jitter and the loss
+  }
+  /// Throws FieldError on negative values, loss outside [0, 1), or a delay beyond the queue.
   void Validate() const;
 };
 

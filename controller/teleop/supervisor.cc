@@ -7,20 +7,23 @@ namespace s4c {
 
 void SupervisorConfig::Validate(int dof) const {
   auto check = [dof](const JointVector& v, const char* name, bool positive) {
+    const std::string field = std::string("supervisor: ") + name;
     if (v.size() != dof)
-      throw ConfigError(std::string("supervisor: ") + name + ": expected " + std::to_string(dof) + " values, found " +
-                        std::to_string(v.size()));
+      throw FieldError(&v, field, "expected " + std::to_string(dof) + " values, found " + std::to_string(v.size()));
     for (int i = 0; i < dof; ++i)
       if (std::isnan(v(i)) || (positive && !(v(i) > 0)))
-        throw ConfigError(std::string("supervisor: ") + name + "[" + std::to_string(i) + "]: expected a value > 0");
+        throw FieldError(&v, field, std::string("expected a value ") + (positive ? "> 0" : "that is a number") +
+                                        " at J" + std::to_string(i + 1) + ", found " + FormatNumber(v(i)), i);
   };
   check(torque_limit, "torque_limit", true);
   check(velocity_limit, "velocity_limit", true);
   check(lower, "lower", false);
   check(upper, "upper", false);
   for (int i = 0; i < dof; ++i)
-    if (!(lower(i) < upper(i))) throw ConfigError("supervisor: lower must be below upper at joint " + std::to_string(i + 1));
-  if (!(position_margin >= 0)) throw ConfigError("supervisor: position_margin must be >= 0");
+    if (!(lower(i) < upper(i)))
+      throw FieldError(&lower, "supervisor: lower", "must be below upper at joint " + std::to_string(i + 1), i);
+  if (!(position_margin >= 0))
+    throw FieldError(&position_margin, "supervisor: position_margin", "must be >= 0, found " + FormatNumber(position_margin));
 }
 
 const char* ToString(Fault f) noexcept {

@@ -13,7 +13,16 @@ struct SupervisorConfig {
   JointVector lower, upper;      ///< position guard [rad]: beyond it the step faults
   JointVector velocity_limit;    ///< |dq| guard [rad/s]: beyond it the step faults
   double position_margin = 0.05; ///< the guard sits this far outside the joint limits [rad]
-  /// Throws ConfigError naming the field on a size mismatch or a non-positive limit.
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("torque_limit", &torque_limit);        // [N m], one per joint
+    a->Visit("lower", &lower);                      // [rad]
+    a->Visit("upper", &upper);                      // [rad]
+    a->Visit("velocity_limit", &velocity_limit);    // [rad/s]
+    a->Visit("position_margin", &position_margin);  // [rad]
+  }
+  /// Throws FieldError naming the field on a size mismatch or a non-positive limit.
   void Validate(int dof) const;
 };
 

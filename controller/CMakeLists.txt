@@ -36,6 +36,6 @@ add_library(s4c_ident ident/signal.cc ident/excitation.cc ident/estimation.cc)
 add_library(s4c::ident ALIAS s4c_ident)
 target_link_libraries(s4c_ident PUBLIC s4c_core PRIVATE NLopt::nlopt s4c_warnings)
 
-add_library(s4c_io io/yaml_fields.cc io/arm_file.cc io/parameter_file.cc)
+add_library(s4c_io io/yaml_fields.cc io/archive.cc io/arm_file.cc io/parameter_file.cc)
 add_library(s4c::io ALIAS s4c_io)
 target_link_libraries(s4c_io PUBLIC s4c_core yaml-cpp PRIVATE s4c_warnings)

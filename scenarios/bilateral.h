@@ -23,6 +23,15 @@ struct BilateralConfig {
   /// Keep only viscous friction in the controllers' model (the paper: Coulomb and stiction
   /// compensation injects energy). The identified Coulomb coefficients are dropped.
   bool viscous_only = true;
+
+  /// A scenario file's `controller:` block sets both sides; inside it, `leader:` and
+  /// `follower:` override keys for one side (`controller: {force_gain: 0.5, leader:
+  /// {force_gain: 0.4}}`). `link:` is the link between them.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->VisitShared("controller", {"leader", "follower"}, {&leader, &follower});
+    a->Visit("link", &link);
+  }
 };
 
 class Bilateral {

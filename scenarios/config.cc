@@ -1,5 +1,6 @@
 #include <s4c/scenarios/config.h>
 
+#include <s4c/controller/io/archive.h>
 #include <s4c/controller/io/yaml_fields.h>
 
 #include <yaml-cpp/yaml.h>
@@ -15,10 +16,6 @@
 
 namespace s4c::scenarios {
 namespace fs = std::filesystem;
-using namespace yaml;
-namespace {
-
-}  // namespace
 
 std::string RunPlotScript(const std::string& script, const std::vector<std::string>& args) {
   const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
@@ -74,43 +71,32 @@ JointVector ParseVector(const std::string& text, const std::string& what) {
 }
 
 sim::SceneConfig LoadScene(const std::string& path) {
-  const YAML::Node root = yaml::LoadMap(path);
-  sim::SceneConfig scene;
-  scene.mjcf_path = yaml::Resolve(path, String(Required(root, "mjcf", path), path, "mjcf"));
-  const std::string plant_path = yaml::Resolve(path, String(Required(root, "plant", path), path, "plant"));
-  if (const YAML::Node n = root["control_period"]) scene.control_period = Double(n, path, "control_period");
-  if (const YAML::Node n = root["timestep"]) scene.timestep = Double(n, path, "timestep");
-  if (const YAML::Node n = root["seed"]) {
-    const double s = Double(n, path, "seed");
-    if (s < 0 || s != std::floor(s)) throw ConfigError(Where(path, n, "seed") + ": expected a whole number >= 0");
-    scene.seed = static_cast<std::uint64_t>(s);
-  }
-  const YAML::Node arms = Required(root, "arms", path);
-  if (!arms.IsSequence() || arms.size() == 0)
-    throw ConfigError(Where(path, arms, "arms") + ": expected a non-empty list of arms");
-  for (size_t i = 0; i < arms.size(); ++i) {
-    const YAML::Node a = arms[i];
-    const std::string ctx = "arms[" + std::to_string(i) + "].";
+  yaml::Document doc = yaml::Document::Open(path);
+  SceneFile file;
+  doc.Read(&file);
+  doc.Validate([&] {
+    if (file.arms.empty()) throw FieldError(&file.arms, "arms", "expected a non-empty list of arms");
+  });
+  sim::SceneConfig& scene = file.scene;
+  scene.mjcf_path = yaml::Resolve(path, file.mjcf);
+  const std::string plant_path = yaml::Resolve(path, file.plant);
+  for (const SceneArmEntry& a : file.arms) {
     sim::ArmSetup setup;
-    setup.name = String(Required(a, "name", path, ctx), path, ctx + "name");
-    const ArmFile file = LoadArmFile(yaml::Resolve(path, String(Required(a, "arm", path, ctx), path, ctx + "arm")));
-    setup.urdf_path = file.urdf_path;
-    setup.chain = file.chain;
-    setup.include_file = String(Required(a, "include", path, ctx), path, ctx + "include");
-    setup.arm_file = file.path;
-    const RobotModel model = RobotModel::FromUrdfFile(file.urdf_path, file.chain);
-    if (file.home.size() != model.dof())
-      throw ConfigError(file.path + ": home: expected " + std::to_string(model.dof()) +
-                        " values (one per controlled joint), found " + std::to_string(file.home.size()));
-    setup.q_initial = file.home;
+    setup.name = a.name;
+    const ArmFile arm = LoadArmFile(yaml::Resolve(path, a.arm));
+    setup.urdf_path = arm.urdf_path;
+    setup.chain = arm.chain;
+    setup.include_file = a.include;
+    setup.arm_file = arm.path;
+    const RobotModel model = RobotModel::FromUrdfFile(arm.urdf_path, arm.chain);
+    if (arm.home.size() != model.dof())
+      throw ConfigError(arm.path + ": home: expected " + std::to_string(model.dof()) +
+                        " values (one per controlled joint), found " + std::to_string(arm.home.size()));
+    setup.q_initial = arm.home;
     setup.plant = LoadPlant(plant_path, setup.name, model.dof());
     scene.arms.push_back(std::move(setup));
   }
-  try {
-    scene.Validate();
-  } catch (const ConfigError& e) {
-    throw ConfigError(path + ": " + e.what());
-  }
+  doc.Validate([&] { scene.Validate(); });
   return scene;
 }
 

@@ -4,6 +4,7 @@
 // expected versus found value.
 
 #include <s4c/controller/io/arm_file.h>
+#include <s4c/controller/serialize.h>
 #include <s4c/sim/world.h>
 
 #include <optional>
@@ -11,6 +12,36 @@
 #include <vector>
 
 namespace s4c::scenarios {
+
+/// One entry of a scene file's `arms`.
+struct SceneArmEntry {
+  std::string name;     ///< "leader", "follower": the MJCF name prefix and the plant file's block
+  std::string arm;      ///< the arm file, relative to the scene file
+  std::string include;  ///< the name by which the scene MJCF includes this arm's MJCF
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("name", &name, kRequired);
+    a->Visit("arm", &arm, kRequired);
+    a->Visit("include", &include, kRequired);
+  }
+};
+
+/// A scene file as written; LoadScene turns it into a sim::SceneConfig.
+struct SceneFile {
+  std::string mjcf;        ///< the scene MJCF, relative to the scene file
+  std::string plant;       ///< the plant file, relative to the scene file
+  sim::SceneConfig scene;  ///< control period, timestep and seed (with their defaults)
+  std::vector<SceneArmEntry> arms;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("mjcf", &mjcf, kRequired);
+    a->Visit("plant", &plant, kRequired);
+    a->Visit("control_period", &scene.control_period);  // [s]
+    a->Visit("timestep", &scene.timestep);              // [s], physics substep; divides the period
+    a->Visit("seed", &scene.seed);                      // of every random source of the plant
+    a->Visit("arms", &arms, kRequired);
+  }
+};
 
 /// Reads a scene file (models/scenes/teleop.yaml) with its arms and plant; every arm starts
 /// at its home pose. Throws ConfigError / ModelError.

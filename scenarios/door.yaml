@@ -8,11 +8,17 @@ scene: scenes/door.yaml  # door.xml: panel, hinge, closer, lever handle (dimensi
 duration: 24.0           # s
 start: [-0.3, -0.2, 0.0, 2.6]  # both arms; tool 0.15 m in front of the door, below the handle
 controllers: [2c-GC, 2c-DC, 4c-GC, 4c-DC, 2c-GC-FF, 2c-GC-LFB]
-force_gain: 0.5          # Cf (Table II)
-acceleration_scale: 0.25
-feedforward_at: other
-estimator: inverse_dynamics
-estimate_low_pass: 180.0
+controller:                # both arm sides (`leader:` / `follower:` inside override one side)
+  force_gain: 0.5          # Cf (Table II)
+  feedforward_at: other    # eq. 26; "own" = the paper's group's code
+  estimator:
+    kind: inverse_dynamics   # or momentum_observer
+    acceleration_scale: 0.25 # alpha
+    output_low_pass: 180.0   # rad/s, output low-pass of the estimates
+link:                      # in-process link between the sides (lockstep)
+  delay_cycles: 0          # one-way delay [2 ms cycles]
+  jitter_cycles: 0         # extra delay, uniform 0..jitter [cycles]
+  loss: 0.0                # probability that a message is lost
 door:
   release_angle: 0.45    # rad of handle travel that retracts the latch bolt
   play: 0.005            # rad the engaged bolt lets the door move

@@ -97,7 +97,7 @@ std::string WriteDoorReport(const std::string& out, const DoorStudyConfig& c, co
   md << "# Door opening\n\n"
      << "The operator model pulls the leader's handle along the plan of `" << c.file << "`; the follower presses the "
      << "lever handle, pushes the door and sweeps its forearm through the doorway. One run of " << F(c.duration)
-     << " s per controller, Cf = " << F(c.settings.force_gain) << ", alpha = " << F(c.settings.acceleration_scale) << ".\n\n"
+     << " s per controller, Cf = " << F(c.settings.bilateral.leader.force_gain) << ", alpha = " << F(c.settings.bilateral.leader.estimator.acceleration_scale) << ".\n\n"
      << "- Door (`" << c.scene << "`): " << r.door << ".\n"
      << "- Operator: Cartesian spring-damper hand, K = " << F(c.hand.stiffness) << " N/m, D = " << F(c.hand.damping)
      << " N s/m (a human arm stiffened for manipulation: Burdet et al. 2001, Mussa-Ivaldi et al. 1985; damping after "

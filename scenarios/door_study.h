@@ -28,6 +28,13 @@ struct Waypoint {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< follower tool, world frame [m]
   double time = 2.0;  ///< to get there from the previous waypoint [s]
   double hold = 0.0;  ///< to stay there [s]
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("name", &name, kRequired);
+    a->Visit("position", &position, kRequired);  // follower tool, world frame [m]
+    a->Visit("time", &time, kRequired);          // [s] from the previous waypoint
+    a->Visit("hold", &hold);                     // [s]
+  }
 };
 
 struct OperatorConfig {
@@ -40,6 +47,14 @@ struct OperatorConfig {
   std::string hand_link = "wam_tool";  ///< leader link the hand holds
   std::string tool_link = "wam_tool";  ///< follower link the waypoints place
   std::vector<Waypoint> waypoints;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("stiffness", &stiffness);  // [N/m]
+    a->Visit("damping", &damping);      // [N s/m]
+    a->Visit("hand_link", &hand_link);
+    a->Visit("tool_link", &tool_link);
+    a->Visit("waypoints", &waypoints, kRequired);
+  }
 };
 
 struct DoorRenderConfig {
@@ -47,6 +62,14 @@ struct DoorRenderConfig {
   std::vector<std::string> also;      ///< more cameras for the key frames only
   int width = 640, height = 480;
   double fps = 25.0;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("camera", &camera);
+    a->Visit("also", &also);
+    a->Visit("width", &width);    // [px], even
+    a->Visit("height", &height);  // [px], even
+    a->Visit("fps", &fps);        // of the video
+  }
 };
 
 struct DoorStudyConfig {
@@ -54,14 +77,31 @@ struct DoorStudyConfig {
   std::string name = "door";
   std::string scene = "scenes/door.yaml";
   double duration = 24.0;  ///< per run [s]
-  /// Controller settings (controllers, force gain, gains, estimator, ...) and the start pose.
+  /// The start pose, the controllers to run, the seed, both arm sides and the link
+  /// (settings.bilateral; ExperimentConfig::SerializeCommon); its other fields are unused.
   ExperimentConfig settings;
   sim::DoorConfig door;
   double open_angle = 0.35;       ///< "open": the door past this angle [rad]
   double contact_threshold = 1.0; ///< a link is in contact above this normal force [N]
   OperatorConfig hand;
   DoorRenderConfig render;
-  /// Throws ConfigError naming the file and the field.
+
+  /// A door scenario file (scenarios/door.yaml).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("name", &name, kRequired);
+    a->Visit("scene", &scene);                   // scene file, relative to models/
+    a->Visit("duration", &duration, kRequired);  // per run [s]
+    settings.SerializeCommon(a);                 // start, controllers, seed, controller:, link:
+    a->VisitBlock("door", [this](auto* b) {
+      door.Serialize(b);                                  // the latch
+      b->Visit("open_angle", &open_angle);                // [rad]
+      b->Visit("contact_threshold", &contact_threshold);  // [N]
+    });
+    a->Visit("operator", &hand, kRequired);
+    a->Visit("render", &render);
+  }
+  /// Throws FieldError naming the field (Document::Validate adds the file and line).
   void Validate() const;
 };
 

@@ -125,7 +125,7 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
     }
     md << "## " << ex.name << " (`" << ex.file << "`)\n\n"
        << ex.magnitudes() << " magnitudes x " << ex.trials << " trials of " << ex.duration << " s per controller; Cf = "
-       << ex.force_gain << ", alpha = " << ex.acceleration_scale << ".\n\n";
+       << ex.bilateral.leader.force_gain << ", alpha = " << ex.bilateral.leader.estimator.acceleration_scale << ".\n\n";
     // Faults per controller.
     md << "| controller | trials with a fault |\n|---|---|\n";
     for (const auto& c : ex.controllers) {
@@ -247,7 +247,7 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
     for (size_t e : free_motion) {
       const auto& t = r.trials[e];
       const ExperimentConfig& x = r.experiments[e];
-      const std::string data = x.name + " (Cf " + F(x.force_gain) + ")";
+      const std::string data = x.name + " (Cf " + F(x.bilateral.leader.force_gain) + ")";
       claim("2c-DC tracks better than 2c-GC in free motion", data, m(t, "2c-DC", track) < m(t, "2c-GC", track),
             F(m(t, "2c-DC", track)) + " vs " + F(m(t, "2c-GC", track)) + " %");
       claim("2c-DC has lower leader impedance than 2c-GC", data, m(t, "2c-DC", imp) < m(t, "2c-GC", imp),
@@ -263,12 +263,12 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
       claim("LFB lowers the leader impedance", data, m(t, "2c-GC-LFB", imp) < m(t, "2c-GC", imp),
             F(m(t, "2c-GC-LFB", imp)) + " vs " + F(m(t, "2c-GC", imp)));
     }
-    const std::string data = hc->name + " (Cf " + F(hc->force_gain) + ")";
+    const std::string data = hc->name + " (Cf " + F(hc->bilateral.leader.force_gain) + ")";
     claim("4c-GC has a much higher Z11 than 2c-GC", data, m(*hct, "4c-GC", z11) > 1.5 * m(*hct, "2c-GC", z11),
           F(m(*hct, "4c-GC", z11)) + " vs " + F(m(*hct, "2c-GC", z11)) + " N m/rad");
     claim("force feedback roughly doubles Z11 (Cp / (1 - Cf))", data,
-          std::fabs(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11) - 1.0 / (1.0 - hc->force_gain)) < 0.25,
-          "ratio " + F(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11)) + ", Cp / (1 - Cf) gives " + F(1.0 / (1.0 - hc->force_gain)));
+          std::fabs(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11) - 1.0 / (1.0 - hc->bilateral.leader.force_gain)) < 0.25,
+          "ratio " + F(m(*hct, "4c-GC", z11) / m(*hct, "2c-GC", z11)) + ", Cp / (1 - Cf) gives " + F(1.0 / (1.0 - hc->bilateral.leader.force_gain)));
     const auto bz = best(*hct, hc->controllers, z11, true);
     claim("4c-DC has the highest Z11", data, bz.first, bz.second + " (N m/rad)");
     claim("FF degrades Z11 and force tracking in hard contact", data,
@@ -292,7 +292,8 @@ std::vector<SweepPoint> RunSweep(const ExperimentConfig& experiment, const std::
   std::vector<SweepPoint> points;
   for (size_t i = 0; i < values.size(); ++i) {
     ExperimentConfig e = experiment;
-    (parameter == "cf" ? e.force_gain : e.acceleration_scale) = values[i];
+    for (ArmSideConfig* side : {&e.bilateral.leader, &e.bilateral.follower})
+      (parameter == "cf" ? side->force_gain : side->estimator.acceleration_scale) = values[i];
     e.Validate();
     SweepPoint p;
     p.value = values[i];

@@ -12,6 +12,7 @@
 
 #include <s4c/scenarios/bilateral.h>
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -19,6 +20,10 @@
 namespace s4c::scenarios {
 
 enum class ExperimentKind { kFreeMotion, kHardContact };
+/// "free_motion" or "hard_contact".
+constexpr std::array<EnumName<ExperimentKind>, 2> NamesOf(ExperimentKind) {
+  return {{{ExperimentKind::kFreeMotion, "free_motion"}, {ExperimentKind::kHardContact, "hard_contact"}}};
+}
 
 struct ExperimentConfig {
   std::string file;                  ///< the scenario file (for messages)
@@ -29,7 +34,12 @@ struct ExperimentConfig {
   double duration = 10.0;            ///< per trial [s]
   JointVector start;                 ///< both arms start here [rad]
   int trials = 3;
+  /// The architectures to run (NamesOf(Architecture)), each with the settings of `bilateral`.
   std::vector<std::string> controllers{"2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB"};
+  /// Both arm sides (ArmSideConfig: Cf, gains, estimator, ...), the link, which identified
+  /// parameters; the architecture is set per controller (MakeBilateralConfig).
+  BilateralConfig bilateral;
+  unsigned seed = 1;
   // Free motion: operator torque A_j sin(2 pi f_j t + phase), one amplitude row per magnitude.
   std::vector<JointVector> amplitudes;  ///< [N m]
   JointVector frequencies;              ///< [Hz]
@@ -40,23 +50,50 @@ struct ExperimentConfig {
   double analysis_start = 0.5;          ///< metrics from this time on [s]
   double steady_start = 0.6;            ///< hard contact: Z11 over t >= steady_start * duration
   double load_time = 2.0;               ///< hard contact: the weight is hung on over this time [s]
-  // Controller settings shared by all controllers of the experiment.
-  double force_gain = 0.5;
-  PidGains gains = PidGains::PaperTableII();  ///< position loop of both arms (Table II by default)
-  double acceleration_scale = 0.25;
-  FeedForwardAt feedforward_at = FeedForwardAt::kOtherArm;
-  EstimatorKind estimator = EstimatorKind::kInverseDynamics;
-  double estimate_low_pass = 180.0;   ///< output low-pass of the external-torque estimates [rad/s]
-  LinkConfig link;
-  unsigned seed = 1;
-  /// Where the controllers' identified parameters are (<arm>_coulomb.yaml); empty: models/ident.
-  std::string parameters_dir;
+
+  /// A scenario file (scenarios/free_motion.yaml, hard_contact.yaml). The block of the other
+  /// kind is not allowed.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("name", &name, kRequired);
+    a->Visit("kind", &kind, kRequired);           // free_motion or hard_contact
+    a->Visit("scene", &scene);                    // scene file, relative to models/
+    a->Visit("camera", &camera);                  // scene camera of the renders
+    a->Visit("duration", &duration, kRequired);   // per trial [s]
+    a->Visit("trials", &trials);                  // per magnitude
+    a->Visit("analysis_start", &analysis_start);  // [s]
+    SerializeCommon(a);
+    if (kind == ExperimentKind::kFreeMotion) {
+      a->VisitBlock("free_motion", [this](auto* b) {
+        b->Visit("amplitudes", &amplitudes, kRequired);    // [N m], J1..J4, one row per magnitude
+        b->Visit("frequencies", &frequencies, kRequired);  // [Hz], J1..J4
+      }, kRequired);
+    } else {
+      a->VisitBlock("hard_contact", [this](auto* b) {
+        b->Visit("weights", &weights, kRequired);    // [kg], one per magnitude
+        b->Visit("weight_link", &weight_link);       // leader link the weight hangs on
+        b->Visit("weight_offset", &weight_offset);   // [m], weight centre in that link's frame
+        b->Visit("steady_start", &steady_start);     // Z11 over t >= steady_start x duration
+        b->Visit("load_time", &load_time);           // [s] over which the weight is hung on
+      }, kRequired);
+    }
+  }
+  /// The keys the door study shares: start, controllers, seed, and BilateralConfig's
+  /// `controller:` and `link:` blocks.
+  template <class Archive>
+  void SerializeCommon(Archive* a) {
+    a->Visit("start", &start, kRequired);  // both arms [rad], J1..J4
+    a->Visit("controllers", &controllers);
+    a->Visit("seed", &seed);               // of the scene's random sources
+    bilateral.Serialize(a);
+  }
 
   int magnitudes() const { return kind == ExperimentKind::kFreeMotion ? static_cast<int>(amplitudes.size()) : static_cast<int>(weights.size()); }
-  /// Throws ConfigError naming the file and the field.
+  /// Throws FieldError naming the field (Document::Validate adds the file and line).
   void Validate() const;
-  /// The controller settings only (controllers, gains, Cf, alpha, low-pass, link), naming `file`.
-  void ValidateControllerSettings(const std::string& file) const;
+  /// What SerializeCommon reads: the start pose, the controller names, both sides (each
+  /// ArmSideConfig::Validate) and the link.
+  void ValidateControllerSettings() const;
 };
 
 /// Reads a scenario file. Throws ConfigError naming the file, line and field.

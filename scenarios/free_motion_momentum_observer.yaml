@@ -3,4 +3,6 @@
 #   s4c evaluate scenarios/free_motion_momentum_observer.yaml
 base: free_motion.yaml
 name: free_motion_momentum_observer
-estimator: momentum_observer
+controller:
+  estimator:
+    kind: momentum_observer

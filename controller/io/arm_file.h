@@ -6,6 +6,7 @@
 #include <s4c/controller/ident/fourier_trajectory.h>
 #include <s4c/controller/model/robot_model.h>
 #include <s4c/controller/plant.h>
+#include <s4c/controller/serialize.h>
 
 #include <optional>
 #include <string>
@@ -20,6 +21,17 @@ struct ArmFile {
   JointVector home;       ///< [rad], one per controlled joint
   /// Where identification trajectories may go (optional section `excitation`).
   std::optional<ExcitationLimits> excitation;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("urdf", &urdf_path, kRequired);              // relative to the arm file
+    a->Visit("base_link", &chain.base_link, kRequired);   // the model's fixed frame
+    a->Visit("tip_link", &chain.tip_link, kRequired);     // end of the serial chain
+    a->Visit("controlled_joints", &chain.controlled_joints);  // base to tip; default: all movable
+    a->Visit("locked_joints", &chain.locked_joints);      // name: position [rad or m]
+    a->Visit("home", &home, kRequired);                   // [rad]
+    a->Visit("excitation", &excitation);                  // identification bounds
+  }
 };
 
 /// Reads an arm file. Throws ConfigError.

@@ -310,7 +310,7 @@ int Evaluate(const std::vector<std::string>& files, const std::string& out, int 
     if (!controllers.empty()) {
       e.controllers = SplitList(controllers);
     }
-    e.parameters_dir = parameters_dir;
+    e.bilateral.parameters_dir = parameters_dir;
     e.Validate();
     experiments.push_back(e);
   }
@@ -329,7 +329,7 @@ int Evaluate(const std::vector<std::string>& files, const std::string& out, int 
 int Door(const std::string& file, const std::string& out, const std::string& controllers, double duration, bool render,
          const std::string& camera, const std::string& parameters_dir = "") {
   DoorStudyConfig c = LoadDoorStudy(ModelPath(file));
-  c.settings.parameters_dir = parameters_dir;
+  c.settings.bilateral.parameters_dir = parameters_dir;
   if (!controllers.empty()) c.settings.controllers = SplitList(controllers);
   if (duration > 0) c.duration = duration;
   if (!camera.empty()) c.render.camera = camera;

@@ -158,6 +158,22 @@ TEST(ArmFileErrors, InvalidYaml) {
   EXPECT_THAT(ConfigErrorOf([&] { LoadArmFile(path); }), HasSubstr(path));
 }
 
+TEST(ArmFileErrors, WrongTypesSayWhatWasFound) {
+  ScratchDir dir;
+  std::string path = dir.Write("arm.yaml", Yaml(ArmLines(), {}, {{"home:", "home: {j1: 0}"}}));
+  EXPECT_THAT(ConfigErrorOf([&] { LoadArmFile(path); }),
+              HasSubstr(path + ":5: home: expected a list of numbers, found a mapping"));
+  path = dir.Write("arm2.yaml", Yaml(ArmLines(), {}, {{"controlled_joints:", "controlled_joints: wam_j1"}}));
+  EXPECT_THAT(ConfigErrorOf([&] { LoadArmFile(path); }), HasSubstr(path + ":4: controlled_joints: expected a list, found 'wam_j1'"));
+  // Excitation bounds of the wrong size name the bound.
+  std::vector<std::string> lines = ArmLines();
+  for (const char* l : {"excitation:", "  lower: [-1, -1, -1]", "  upper: [1, 1, 1, 1]", "  velocity: [1, 1, 1, 1]",
+                        "  acceleration: [1, 1, 1, 1]"})
+    lines.push_back(l);
+  path = dir.Write("arm3.yaml", Yaml(lines));
+  EXPECT_THAT(ConfigErrorOf([&] { LoadArmFile(path); }), HasSubstr(path + ":7: excitation.lower: expected 4 values, found 3"));
+}
+
 TEST(ArmFileErrors, MissingRequiredFields) {
   for (const std::string field : {"urdf", "base_link", "home"}) {
     SCOPED_TRACE(field);
@@ -226,7 +242,16 @@ TEST(PlantFileErrors, UnknownField) {
   lines.push_back("  viscuos: [1, 1, 1, 1]");  // typo of viscous
   const std::string message = PlantError(Yaml(lines), &path);
   EXPECT_THAT(message, HasSubstr(path));
-  EXPECT_THAT(message, HasSubstr("viscuos"));
+  EXPECT_THAT(message, HasSubstr(":7: leader.viscuos: unknown key; allowed: armature, viscous, coulomb"));
+  EXPECT_THAT(message, HasSubstr("did you mean viscous?"));
+}
+
+TEST(PlantFileErrors, DuplicateField) {
+  std::string path;
+  std::vector<std::string> lines = PlantLines();
+  lines.push_back("  viscous: [1, 1, 1, 1]");
+  const std::string message = PlantError(Yaml(lines), &path);
+  EXPECT_THAT(message, HasSubstr(path + ":7: leader.viscous: duplicate key (first on line 3)"));
 }
 
 // --- Scene files --------------------------------------------------------------------------

@@ -3,6 +3,7 @@
 
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/experiments.h>
+#include <s4c/scenarios/scenario_fields.h>
 #include "tests/support/error_message.h"
 #include "tests/support/scenario_files.h"
 
@@ -54,15 +55,25 @@ TEST(ScenarioFiles, ShippedFilesLoad) {
   EXPECT_EQ(hc.weights.size(), 2u);
   // A variant takes what it does not set from its base.
   const ExperimentConfig cf = LoadExperiment(ScenarioFile("free_motion_cf0.3.yaml"));
-  EXPECT_EQ(cf.force_gain, 0.3);
+  EXPECT_EQ(cf.bilateral.leader.force_gain, 0.3);
+  EXPECT_EQ(cf.bilateral.follower.force_gain, 0.3);
   EXPECT_EQ(cf.amplitudes.size(), fm.amplitudes.size());
   EXPECT_EQ(cf.duration, fm.duration);
+  // ... down to single keys of a block: the base's estimator settings stay.
+  EXPECT_EQ(fm.bilateral.leader.force_gain, 0.5);
+  EXPECT_EQ(cf.bilateral.leader.estimator.acceleration_scale, fm.bilateral.leader.estimator.acceleration_scale);
+  EXPECT_EQ(cf.bilateral.follower.estimator.output_low_pass, 180.0);
+  const ExperimentConfig mo = LoadExperiment(ScenarioFile("free_motion_momentum_observer.yaml"));
+  EXPECT_EQ(mo.bilateral.leader.estimator.kind, EstimatorKind::kMomentumObserver);
+  EXPECT_EQ(mo.bilateral.follower.estimator.kind, EstimatorKind::kMomentumObserver);
+  EXPECT_EQ(mo.bilateral.follower.estimator.acceleration_scale, 0.25);
+  EXPECT_EQ(mo.bilateral.leader.force_gain, 0.5);
 }
 
 TEST(ScenarioFiles, BaseFileErrorsNameTheirFile) {
   const fs::path dir = fs::temp_directory_path() / ("s4c_base_" + std::to_string(getpid()));
   fs::create_directories(dir);
-  std::ofstream(dir / "variant.yaml") << "base: missing.yaml\nforce_gain: 0.2\n";
+  std::ofstream(dir / "variant.yaml") << "base: missing.yaml\ncontroller: {force_gain: 0.2}\n";
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment((dir / "variant.yaml").string()); }),
               HasSubstr("missing.yaml: cannot read"));
   std::ofstream(dir / "base.yaml") << "name: b\nkind: free_motion\nduration: -1\nstart: [0, 0, 0, 0]\n"
@@ -70,6 +81,60 @@ TEST(ScenarioFiles, BaseFileErrorsNameTheirFile) {
   std::ofstream(dir / "variant.yaml") << "base: base.yaml\nduration: x\n";
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment((dir / "variant.yaml").string()); }),
               ::testing::AllOf(HasSubstr("variant.yaml"), HasSubstr("duration")));
+  // A bad value the variant inherits names the base file and its line.
+  std::ofstream(dir / "variant.yaml") << "base: base.yaml\nname: v\n";
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment((dir / "variant.yaml").string()); }),
+              HasSubstr((dir / "base.yaml").string() + ":3: duration: expected > 0 s, found -1"));
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioFiles, AMisspelledKeyInAVariantIsRefusedNotIgnored) {
+  // The base sets Cf = 0.5; a variant's `force_gian: 0.3` used to run silently at 0.5.
+  const fs::path dir = fs::temp_directory_path() / ("s4c_typo_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string variant = (dir / "free_motion_cf0.3.yaml").string();
+  std::ofstream(variant) << "base: " << ScenarioFile("free_motion.yaml") << "\nname: typo\ncontroller:\n  force_gian: 0.3\n";
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(variant); }),
+              HasSubstr(variant + ":4: controller.force_gian: unknown key; allowed: force_gain, assist_gain, gains, "
+                                  "feedforward_at, estimator, link_timeout, leader, follower; did you mean force_gain?"));
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioFiles, LeaderAndFollowerOverridesReachTheirSidesOnly) {
+  const fs::path dir = fs::temp_directory_path() / ("s4c_sides_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string variant = (dir / "sides.yaml").string();
+  std::ofstream(variant) << "base: " << ScenarioFile("hard_contact.yaml") << "\nname: sides\n"
+                         << "controller:\n  leader: {force_gain: 0.4}\n"
+                         << "  follower: {gains: {kp: [750, 900, 400, 200]}, estimator: {output_low_pass: 90}}\n"
+                         << "link: {delay_cycles: 2}\n";
+  const ExperimentConfig c = LoadExperiment(variant);
+  const BilateralConfig b = MakeBilateralConfig(c, "4c-GC");
+  EXPECT_EQ(b.architecture, Architecture::k4cGC);
+  EXPECT_EQ(b.leader.force_gain, 0.4);
+  EXPECT_EQ(b.follower.force_gain, 0.5);  // the base's shared value
+  EXPECT_EQ(b.leader.gains.kp(1), 1000.0);
+  EXPECT_EQ(b.follower.gains.kp(1), 900.0);
+  EXPECT_EQ(b.follower.gains.kd(1), 8.0);  // kd stays Table II's
+  EXPECT_EQ(b.leader.estimator.output_low_pass, 180.0);
+  EXPECT_EQ(b.follower.estimator.output_low_pass, 90.0);
+  EXPECT_EQ(b.follower.estimator.acceleration_scale, 0.25);
+  EXPECT_EQ(b.link.delay_cycles, 2);
+  EXPECT_EQ(b.link.loss, 0.0);
+  // ... and on into the arm sides the bilateral system runs.
+  sim::SceneConfig scene = LoadScene(ModelPath(c.scene));
+  for (auto& arm : scene.arms) arm.q_initial = c.start;
+  sim::World world(scene);
+  const Bilateral system(world, b);
+  EXPECT_EQ(system.leader().config().force_gain, 0.4);
+  EXPECT_EQ(system.follower().config().force_gain, 0.5);
+  EXPECT_EQ(system.follower().config().gains.kp(1), 900.0);
+  EXPECT_EQ(system.leader().config().architecture, Architecture::k4cGC);
+  // A bad override names its own key path.
+  std::ofstream(variant) << "base: " << ScenarioFile("hard_contact.yaml") << "\nname: sides\n"
+                         << "controller:\n  follower:\n    force_gain: 1.2\n";
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(variant); }),
+              HasSubstr(variant + ":5: controller.follower.force_gain: expected Cf in 0..1, found 1.2"));
   fs::remove_all(dir);
 }
 
@@ -90,16 +155,20 @@ TEST(ScenarioFiles, BadValuesAreRefusedWithFileAndField) {
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(missing); }), HasSubstr("duration: missing"));
   const std::string cf = Mutated("force_gain: 0.5", "force_gain: 1.5");
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(cf); }), HasSubstr("force_gain"));
-  const std::string short_gain = Mutated("force_gain: 0.5", "force_gain: 0.5\ngains: {kp: [750, 1000, 400]}");
+  const std::string short_gain = Mutated("force_gain: 0.5", "force_gain: 0.5\n  gains: {kp: [750, 1000, 400]}");
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(short_gain); }),
-              ::testing::AllOf(HasSubstr(short_gain), HasSubstr("gains.kp"), HasSubstr("expected 4 values, found 3")));
-  const std::string negative_gain = Mutated("force_gain: 0.5", "force_gain: 0.5\ngains: {kd: [8.3, 8, -3.3, 0.8]}");
+              ::testing::AllOf(HasSubstr(short_gain), HasSubstr("controller.gains.kp"), HasSubstr("expected 4 values, found 3")));
+  const std::string negative_gain = Mutated("force_gain: 0.5", "force_gain: 0.5\n  gains: {kd: [8.3, 8, -3.3, 0.8]}");
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(negative_gain); }),
               ::testing::AllOf(HasSubstr("gains.kd"), HasSubstr("J3"), HasSubstr(">= 0")));
-  const std::string typo = Mutated("force_gain: 0.5", "force_gain: 0.5\ngains: {kpp: [1, 1, 1, 1]}");
-  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(typo); }), HasSubstr("unknown gain"));
-  const std::string stiff = Mutated("force_gain: 0.5", "force_gain: 0.5\ngains: {kp: [750, 2000, 400, 200]}");
-  EXPECT_EQ(LoadExperiment(stiff).gains.kp(1), 2000.0);
+  const std::string typo = Mutated("force_gain: 0.5", "force_gain: 0.5\n  gains: {kpp: [1, 1, 1, 1]}");
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(typo); }),
+              ::testing::AllOf(HasSubstr(typo), HasSubstr("controller.gains.kpp: unknown key"),
+                               HasSubstr("allowed: kp, ki, kd, integrator_limit, output_limit"),
+                               HasSubstr("did you mean kp?")));
+  const std::string stiff = Mutated("force_gain: 0.5", "force_gain: 0.5\n  gains: {kp: [750, 2000, 400, 200]}");
+  EXPECT_EQ(LoadExperiment(stiff).bilateral.leader.gains.kp(1), 2000.0);
+  EXPECT_EQ(LoadExperiment(stiff).bilateral.follower.gains.kp(1), 2000.0);
   fs::remove(unknown);
 }
 

@@ -21,6 +21,27 @@ void ProcessingOptions::Validate() const {
     throw ConfigError("processing: source: expected 'measured' or 'truth', found '" + source + "'");
 }
 
+void IdentificationConfig::Validate() const {
+  processing.Validate();
+  const double trims = processing.trim_start + processing.trim_end;
+  if (!(duration > trims) || !std::isfinite(duration))
+    throw FieldError(&duration, "duration", "expected a finite length > the trims (" + FormatNumber(trims) +
+                                                " s), found " + FormatNumber(duration));
+  if (validation_trajectories < 1)
+    throw FieldError(&validation_trajectories, "validation_trajectories",
+                     "expected >= 1, found " + std::to_string(validation_trajectories));
+  if (!(validation_duration > trims) || !std::isfinite(validation_duration))
+    throw FieldError(&validation_duration, "validation_duration",
+                     "expected a finite length > the trims (" + FormatNumber(trims) + " s), found " +
+                         FormatNumber(validation_duration));
+  if (excitation.max_evaluations < 1)
+    throw FieldError(&excitation.max_evaluations, "excitation.max_evaluations",
+                     "expected >= 1, found " + std::to_string(excitation.max_evaluations));
+  if (!(excitation.max_seconds > 0) || !std::isfinite(excitation.max_seconds))
+    throw FieldError(&excitation.max_seconds, "excitation.max_seconds",
+                     "expected > 0 s, found " + FormatNumber(excitation.max_seconds));
+}
+
 IdentLog CollectLog(sim::World& world, const std::string& arm_name, const FourierTrajectory& traj, double duration) {
   sim::SimArm& arm = world.arm(arm_name);
   std::vector<std::unique_ptr<RobotModel>> models;
@@ -204,7 +225,7 @@ IdentificationResult RunIdentification(const IdentificationConfig& config,
   auto say = [&](const std::string& s) {
     if (progress) progress(s);
   };
-  config.processing.Validate();
+  config.Validate();
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
   scene.seed = config.seed;
   int index = -1;

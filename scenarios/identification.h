@@ -71,6 +71,9 @@ struct IdentificationConfig {
   bool ideal_plant = false;           ///< rigid body + viscous friction only: no armature, dry friction, quantization, noise
   bool feasible = true;
   unsigned seed = 1;
+  /// Throws FieldError naming the field (lengths that do not outlast the trims, no validation
+  /// trajectory, an optimizer without a budget) or ConfigError from ProcessingOptions.
+  void Validate() const;
 };
 
 struct ValidationRun {

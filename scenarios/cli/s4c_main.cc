@@ -1,5 +1,6 @@
 // s4c: the command line of the testbed. `s4c --help` lists the commands; each has --help.
 
+#include <s4c/controller/io/archive.h>
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/hold_run.h>
@@ -20,8 +21,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -248,15 +252,26 @@ int BaseParams(const ModelArgs& args, const std::string& terms, bool as_json) {
   return 0;
 }
 
+// `s4c identify`: the options bind to the fields of `config`, whose defaults are the only ones;
+// the arms to identify, the terms as typed, and where to write are the command's own.
 struct IdentifyArgs {
-  std::string arms = "both", terms = "viscous", out = "results/identify", params_dir = "";
-  double duration = 60, validation_duration = 24;
-  int validation = 5, max_evaluations = 4000;
-  double max_seconds = 45;
-  bool ideal = false, no_feasible = false;
-  std::string source = "measured";
-  unsigned seed = 1;
+  IdentificationConfig config;
+  std::string arms = "both", out = "results/identify", params_dir = "";
+  std::string terms = config.regressor.ToString();
 };
+
+// Runs `validate` (a struct's own Validate). A FieldError about a field that a command-line flag
+// set is reported as the flag's ("--trials: expected >= 1, found 0"); any other names `file`.
+void ValidateFlags(const std::string& file, const std::function<void()>& validate,
+                   const std::vector<std::pair<const void*, const char*>>& flags) {
+  try {
+    validate();
+  } catch (const FieldError& e) {
+    for (const auto& [field, flag] : flags)
+      if (field == e.field()) throw ConfigError(std::string(flag) + ": " + e.problem());
+    throw ConfigError(file + ": " + e.what());
+  }
+}
 
 int Identify(const std::string& scene, const IdentifyArgs& a) {
   std::vector<std::string> arms;
@@ -268,19 +283,16 @@ int Identify(const std::string& scene, const IdentifyArgs& a) {
   std::vector<IdentificationResult> results;
   std::vector<std::string> files;
   for (const auto& arm : arms) {
-    IdentificationConfig c;
+    IdentificationConfig c = a.config;
     c.scene = scene;
     c.arm = arm;
     c.regressor = ParseRegressorOptions(a.terms);
-    c.duration = a.duration;
-    c.validation_trajectories = a.validation;
-    c.validation_duration = a.validation_duration;
-    c.excitation.max_evaluations = a.max_evaluations;
-    c.excitation.max_seconds = a.max_seconds;
-    c.ideal_plant = a.ideal;
-    c.feasible = !a.no_feasible;
-    c.processing.source = a.source;
-    c.seed = a.seed;
+    ValidateFlags(scene, [&] { c.Validate(); },
+                  {{&c.duration, "--duration"},
+                   {&c.validation_trajectories, "--validation"},
+                   {&c.validation_duration, "--validation-duration"},
+                   {&c.excitation.max_evaluations, "--max-evaluations"},
+                   {&c.excitation.max_seconds, "--max-seconds"}});
     const auto start = std::chrono::steady_clock::now();
     results.push_back(RunIdentification(c, [&](const std::string& stage) {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -300,18 +312,24 @@ int Identify(const std::string& scene, const IdentifyArgs& a) {
   return 0;
 }
 
-int Evaluate(const std::vector<std::string>& files, const std::string& out, int trials, double duration,
-             const std::string& controllers, const std::string& parameters_dir = "") {
+// What `s4c evaluate` may set in every scenario file it reads; unset: the file's value.
+struct EvaluateOverrides {
+  std::optional<int> trials;
+  std::optional<double> duration;          // [s]
+  std::optional<std::string> controllers;  // "a,b" or "a b"
+};
+
+int Evaluate(const std::vector<std::string>& files, const std::string& out, const EvaluateOverrides& set,
+             const std::string& parameters_dir = "") {
   std::vector<ExperimentConfig> experiments;
   for (const auto& f : files) {
     ExperimentConfig e = LoadExperiment(ModelPath(f));
-    if (trials > 0) e.trials = trials;
-    if (duration > 0) e.duration = duration;
-    if (!controllers.empty()) {
-      e.controllers = SplitList(controllers);
-    }
+    if (set.trials) e.trials = *set.trials;
+    if (set.duration) e.duration = *set.duration;
+    if (set.controllers) e.controllers = SplitList(*set.controllers);
     e.bilateral.parameters_dir = parameters_dir;
-    e.Validate();
+    ValidateFlags(e.file, [&] { e.Validate(); },
+                  {{&e.trials, "--trials"}, {&e.duration, "--duration"}, {&e.controllers, "--controllers"}});
     experiments.push_back(e);
   }
   const EvaluationResult r = RunEvaluation(experiments, out, [](int done, int total, const std::string& label) {
@@ -326,14 +344,22 @@ int Evaluate(const std::vector<std::string>& files, const std::string& out, int 
   return 0;
 }
 
-int Door(const std::string& file, const std::string& out, const std::string& controllers, double duration, bool render,
-         const std::string& camera, const std::string& parameters_dir = "") {
+// What `s4c door` may set in the door scenario file; unset: the file's value.
+struct DoorOverrides {
+  std::optional<std::string> controllers;  // "a,b" or "a b"
+  std::optional<double> duration;          // [s]
+  std::optional<std::string> camera;
+};
+
+int Door(const std::string& file, const std::string& out, const DoorOverrides& set, bool render,
+         const std::string& parameters_dir = "") {
   DoorStudyConfig c = LoadDoorStudy(ModelPath(file));
   c.settings.bilateral.parameters_dir = parameters_dir;
-  if (!controllers.empty()) c.settings.controllers = SplitList(controllers);
-  if (duration > 0) c.duration = duration;
-  if (!camera.empty()) c.render.camera = camera;
-  c.Validate();
+  if (set.controllers) c.settings.controllers = SplitList(*set.controllers);
+  if (set.duration) c.duration = *set.duration;
+  if (set.camera) c.render.camera = *set.camera;
+  ValidateFlags(c.file, [&] { c.Validate(); },
+                {{&c.settings.controllers, "--controllers"}, {&c.duration, "--duration"}});
   const DoorStudyResult r = RunDoorStudy(c, out, render, [](int done, int total, const std::string& label) {
     std::fprintf(stderr, "\r  door %d/%d %-12s", done, total, label.c_str());
     std::fflush(stderr);
@@ -416,11 +442,11 @@ int Reproduce(const std::string& out, const std::string& only, bool reidentify, 
   if (wanted("evaluate")) {
     say("transparency evaluation: free motion (Cf 0.5 and 0.3) and hard contact, six controllers");
     Evaluate({"scenarios/free_motion.yaml", "scenarios/free_motion_cf0.3.yaml", "scenarios/hard_contact.yaml"},
-             (root / "evaluate").string(), 0, 0, "", parameters_dir);
+             (root / "evaluate").string(), {}, parameters_dir);
   }
   if (wanted("door")) {
     say(std::string("door opening, six controllers") + (render ? ", with renders" : ""));
-    Door("scenarios/door.yaml", (root / "door").string(), "", 0, render, "", parameters_dir);
+    Door("scenarios/door.yaml", (root / "door").string(), {}, render, parameters_dir);
   }
   // One report: each result next to the paper's claim, linking to the full reports.
   std::ostringstream md;
@@ -589,6 +615,31 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
   return all_ok && result.faults == 0 ? 0 : 1;
 }
 
+// CLI11 says only "A subcommand is required" when the word after `s4c` (or `s4c model`) is not
+// one of its commands: name the word, the near miss and the commands. Other parse errors as CLI11
+// prints them.
+int ParseFailure(CLI::App& app, const CLI::ParseError& e) {
+  CLI::App* at = &app;
+  while (!at->get_subcommands().empty()) at = at->get_subcommands().front();
+  if (!dynamic_cast<const CLI::RequiredError*>(&e) || at->get_require_subcommand_min() == 0) return app.exit(e);
+  std::vector<std::string> names;
+  for (const CLI::App* c : at->get_subcommands([](CLI::App*) { return true; })) names.push_back(c->get_name());
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  const std::string command = at == &app ? "s4c" : "s4c " + at->get_name();
+  std::vector<std::string> words = at->remaining();
+  if (words.empty()) {
+    std::fprintf(stderr, "%s: a command is required: %s (%s --help describes them)\n", command.c_str(), list.c_str(),
+                 command.c_str());
+  } else {
+    const std::string guess = yaml::NearMiss(words.front(), names);
+    std::fprintf(stderr, "%s: '%s' is not a command%s; the commands are %s (%s --help describes them)\n",
+                 command.c_str(), words.front().c_str(), guess.empty() ? "" : (" (did you mean " + guess + "?)").c_str(),
+                 list.c_str(), command.c_str());
+  }
+  return e.get_exit_code();
+}
+
 }  // namespace
 }  // namespace s4c::scenarios
 
@@ -626,7 +677,7 @@ int main(int argc, char** argv) {
   base_params->add_option("--friction", terms, "drive terms: viscous[,coulomb][,offset][,armature]")->capture_default_str();
   base_params->add_flag("--json", base_json, "print JSON");
 
-  SceneArgs render_args, run_args, identify_scene;
+  SceneArgs render_args, run_args;
   CLI::App* render = app.add_subcommand("render", "render the scene off-screen (OSMesa) to a PNG");
   render_args.Add(render);
   std::string render_out = "scene.png", q_leader, q_follower;
@@ -645,33 +696,33 @@ int main(int argc, char** argv) {
   CLI::App* identify = app.add_subcommand(
       "identify", "excite, log, estimate (OLS + feasible) and validate an arm's inverse dynamics in the sim");
   IdentifyArgs ia;
-  identify->add_option("--scene", identify_scene.scene, "scene file")->capture_default_str();
+  IdentificationConfig& ic = ia.config;
+  identify->add_option("--scene", ic.scene, "scene file")->capture_default_str();
   identify->add_option("--arm", ia.arms, "leader, follower or both")->check(CLI::IsMember({"leader", "follower", "both"}))->capture_default_str();
   identify->add_option("--friction", ia.terms, "model terms: viscous[,coulomb][,offset][,armature]")->capture_default_str();
-  identify->add_option("--duration", ia.duration, "excitation length [s]")->capture_default_str();
-  identify->add_option("--validation", ia.validation, "number of random validation trajectories")->capture_default_str();
-  identify->add_option("--validation-duration", ia.validation_duration, "length of each [s]")->capture_default_str();
-  identify->add_option("--max-evaluations", ia.max_evaluations, "excitation optimizer budget")->capture_default_str();
-  identify->add_option("--max-seconds", ia.max_seconds, "excitation optimizer time budget [s]")->capture_default_str();
-  identify->add_option("--source", ia.source, "measured (as a WAM logs) or truth (the sim's exact signals)")
+  identify->add_option("--duration", ic.duration, "excitation length [s]")->capture_default_str();
+  identify->add_option("--validation", ic.validation_trajectories, "number of random validation trajectories")->capture_default_str();
+  identify->add_option("--validation-duration", ic.validation_duration, "length of each [s]")->capture_default_str();
+  identify->add_option("--max-evaluations", ic.excitation.max_evaluations, "excitation optimizer budget")->capture_default_str();
+  identify->add_option("--max-seconds", ic.excitation.max_seconds, "excitation optimizer time budget [s]")->capture_default_str();
+  identify->add_option("--source", ic.processing.source, "measured (as a WAM logs) or truth (the sim's exact signals)")
       ->check(CLI::IsMember({"measured", "truth"}))->capture_default_str();
-  identify->add_flag("--ideal-plant", ia.ideal, "rigid body + viscous friction only (no armature, dry friction, quantization, noise)");
-  identify->add_flag("--no-feasible", ia.no_feasible, "skip the physically feasible estimate");
-  identify->add_option("--seed", ia.seed, "seed of the plant noise and the trajectories")->capture_default_str();
+  identify->add_flag("--ideal-plant", ic.ideal_plant, "rigid body + viscous friction only (no armature, dry friction, quantization, noise)");
+  identify->add_flag("--no-feasible{false}", ic.feasible, "skip the physically feasible estimate");
+  identify->add_option("--seed", ic.seed, "seed of the plant noise and the trajectories")->capture_default_str();
   identify->add_option("--out", ia.out, "report folder")->capture_default_str();
   identify->add_option("--params-dir", ia.params_dir, "where to write <arm>.yaml (default: models/ident)");
 
   CLI::App* evaluate = app.add_subcommand("evaluate", "every controller on every trial of the scenario files: metrics, report, bar charts");
   std::vector<std::string> eval_files{"scenarios/free_motion.yaml", "scenarios/free_motion_cf0.3.yaml",
                                       "scenarios/hard_contact.yaml"};
-  std::string eval_out = "results/evaluate", eval_controllers;
-  int eval_trials = 0;
-  double eval_duration = 0;
+  std::string eval_out = "results/evaluate";
+  EvaluateOverrides eval_set;
   evaluate->add_option("scenarios", eval_files, "scenario files (default: free motion at the paper's Cf = 0.5 and at the sim's stable 0.3, hard contact)");
   evaluate->add_option("--out", eval_out, "results folder")->capture_default_str();
-  evaluate->add_option("--trials", eval_trials, "override the trials per magnitude");
-  evaluate->add_option("--duration", eval_duration, "override the trial length [s]");
-  evaluate->add_option("--controllers", eval_controllers, "comma-separated subset, e.g. 2c-GC,4c-DC");
+  evaluate->add_option("--trials", eval_set.trials, "trials per magnitude (default: each file's `trials`)");
+  evaluate->add_option("--duration", eval_set.duration, "trial length [s] (default: each file's `duration`)");
+  evaluate->add_option("--controllers", eval_set.controllers, "comma-separated subset, e.g. 2c-GC,4c-DC (default: each file's)");
 
   CLI::App* sweep = app.add_subcommand("sweep", "sweep Cf or alpha on a scenario: where stability and passivity end");
   std::string sweep_file = "scenarios/hard_contact.yaml", sweep_param = "cf", sweep_controller = "4c-DC",
@@ -686,14 +737,14 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", sweep_out, "results folder")->capture_default_str();
 
   CLI::App* door = app.add_subcommand("door", "the door-opening case study: every controller, scored, plotted and rendered");
-  std::string door_file = "scenarios/door.yaml", door_out = "results/door", door_controllers, door_camera;
-  double door_duration = 0;
+  std::string door_file = "scenarios/door.yaml", door_out = "results/door";
+  DoorOverrides door_set;
   bool door_no_render = false;
   door->add_option("--scenario", door_file, "door scenario file")->capture_default_str();
   door->add_option("--out", door_out, "results folder")->capture_default_str();
-  door->add_option("--controllers", door_controllers, "comma-separated subset, e.g. 2c-GC,4c-DC");
-  door->add_option("--duration", door_duration, "override the run length [s]");
-  door->add_option("--camera", door_camera, "camera of the scene to render from (default: the scenario's)");
+  door->add_option("--controllers", door_set.controllers, "comma-separated subset, e.g. 2c-GC,4c-DC (default: the file's)");
+  door->add_option("--duration", door_set.duration, "run length [s] (default: the file's)");
+  door->add_option("--camera", door_set.camera, "camera of the scene to render from (default: the file's)");
   door->add_flag("--no-render", door_no_render, "no key frames or videos");
 
   CLI::App* reproduce = app.add_subcommand(
@@ -705,17 +756,21 @@ int main(int argc, char** argv) {
   reproduce->add_flag("--reidentify", repro_reidentify, "identify again even if <out>/identify/params holds parameters");
   reproduce->add_flag("--no-render", repro_no_render, "no key frames or videos");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return ParseFailure(app, e);
+  }
   try {
     if (info->parsed()) return ModelInfo(info_args, info_json);
     if (id->parsed()) return ModelId(id_args, q, dq, ddq, id_json);
     if (mjcf->parsed()) return ModelMjcf(mjcf_args, prefix);
     if (base_params->parsed()) return BaseParams(base_args, terms, base_json);
-    if (identify->parsed()) return Identify(identify_scene.scene, ia);
+    if (identify->parsed()) return Identify(ic.scene, ia);
     if (reproduce->parsed()) return Reproduce(repro_out, repro_only, repro_reidentify, !repro_no_render);
-    if (door->parsed()) return Door(door_file, door_out, door_controllers, door_duration, !door_no_render, door_camera);
+    if (door->parsed()) return Door(door_file, door_out, door_set, !door_no_render);
     if (sweep->parsed()) return Sweep(sweep_file, sweep_param, sweep_values, sweep_controller, sweep_magnitude, sweep_out);
-    if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_trials, eval_duration, eval_controllers);
+    if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_set);
     if (render->parsed()) return Render(render_args, render_out, q_leader, q_follower);
     if (run->parsed()) return Run(run_args, duration, run_out);
   } catch (const std::exception& e) {

@@ -103,6 +103,42 @@ TEST(Cli, BadInputNamesWhatIsWrong) {
   EXPECT_NE(r.out.find("overview"), std::string::npos) << "should list the cameras: " << r.out;
 }
 
+TEST(Cli, CountsAndLengthsOutsideTheirRangeAreRefusedWithTheFlag) {
+  // Each refused before anything runs, naming the flag, what it expects and what it got.
+  struct Case {
+    const char* args;
+    const char* says;
+  };
+  for (const Case& c : {Case{"evaluate --trials -1", "--trials: expected >= 1, found -1"},
+                        Case{"evaluate --trials 0", "--trials: expected >= 1, found 0"},
+                        Case{"evaluate --duration -1", "--duration: expected > 0 s, found -1"},
+                        Case{"evaluate --duration nan", "--duration: expected > 0 s, found nan"},
+                        Case{"evaluate --controllers ,", "--controllers: expected at least one"},
+                        Case{"door --duration 0", "--duration: expected > 0 s, found 0"},
+                        Case{"identify --duration -3", "--duration: expected a finite length > the trims"},
+                        Case{"identify --validation 0", "--validation: expected >= 1, found 0"}}) {
+    const Result r = S4c(std::string(c.args) + " --out " + (fs::temp_directory_path() / "s4c_cli_never").string());
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.out;
+    EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << ": " << r.out;
+  }
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "s4c_cli_never"));
+}
+
+TEST(Cli, AMistypedCommandIsNamedWithTheCommands) {
+  Result r = S4c("evalute --trials 1");
+  EXPECT_NE(r.code, 0);
+  for (const char* says : {"'evalute' is not a command", "did you mean evaluate?",
+                           "model, render, run, identify, evaluate, sweep, door, reproduce"})
+    EXPECT_NE(r.out.find(says), std::string::npos) << r.out;
+  r = S4c("model infoo " + ModelFile("wam/leader.yaml"));
+  EXPECT_NE(r.code, 0);
+  for (const char* says : {"s4c model: 'infoo' is not a command", "did you mean info?", "info, id, mjcf, base-params"})
+    EXPECT_NE(r.out.find(says), std::string::npos) << r.out;
+  r = S4c("");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("a command is required: model, render"), std::string::npos) << r.out;
+}
+
 TEST(Cli, RenderWritesAPng) {
   const fs::path dir = TempDir("render");
   const Result r = S4c("render --out " + (dir / "scene.png").string() + " --width 160 --height 120");

@@ -708,7 +708,7 @@ int main(int argc, char** argv) {
   identify->add_option("--source", ic.processing.source, "measured (as a WAM logs) or truth (the sim's exact signals)")
       ->check(CLI::IsMember({"measured", "truth"}))->capture_default_str();
   identify->add_flag("--ideal-plant", ic.ideal_plant, "rigid body + viscous friction only (no armature, dry friction, quantization, noise)");
-  identify->add_flag("--no-feasible{false}", ic.feasible, "skip the physically feasible estimate");
+  identify->add_flag_callback("--no-feasible", [&ic] { ic.feasible = false; }, "skip the physically feasible estimate");
   identify->add_option("--seed", ic.seed, "seed of the plant noise and the trajectories")->capture_default_str();
   identify->add_option("--out", ia.out, "report folder")->capture_default_str();
   identify->add_option("--params-dir", ia.params_dir, "where to write <arm>.yaml (default: models/ident)");

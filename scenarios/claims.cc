@@ -24,6 +24,56 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // --- loading ------------------------------------------------------------------------------
 
+// The claims file is data of the reports, not a configuration struct: it is read field by field
+// here, with file, line and field in every refusal.
+namespace fields {
+
+std::string Where(const std::string& file, const YAML::Node& node, const std::string& field) {
+  std::string s = file;
+  if (node.Mark().line >= 0) s += ":" + std::to_string(node.Mark().line + 1);
+  return s + ": " + field;
+}
+
+YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& file,
+                    const std::string& context = "") {
+  const YAML::Node n = map[key];
+  if (!n) throw ConfigError(Where(file, map, context + key) + ": missing");
+  return n;
+}
+
+std::string String(const YAML::Node& n, const std::string& file, const std::string& field) {
+  if (!n.IsScalar()) throw ConfigError(Where(file, n, field) + ": expected a string");
+  return n.as<std::string>();
+}
+
+double Double(const YAML::Node& n, const std::string& file, const std::string& field) {
+  if (!n.IsScalar()) throw ConfigError(Where(file, n, field) + ": expected a number");
+  try {
+    const double v = n.as<double>();
+    if (!std::isfinite(v)) throw ConfigError(Where(file, n, field) + ": expected a finite number");
+    return v;
+  } catch (const YAML::Exception&) {
+    throw ConfigError(Where(file, n, field) + ": expected a number, found '" + n.as<std::string>() + "'");
+  }
+}
+
+JointVector Vector(const YAML::Node& n, const std::string& file, const std::string& field,
+                   int expected_size) {
+  if (!n.IsSequence()) throw ConfigError(Where(file, n, field) + ": expected a list of numbers");
+  if (expected_size >= 0 && static_cast<int>(n.size()) != expected_size)
+    throw ConfigError(Where(file, n, field) + ": expected " + std::to_string(expected_size) +
+                      " values, found " + std::to_string(n.size()));
+  if (n.size() > static_cast<size_t>(kMaxDof))
+    throw ConfigError(Where(file, n, field) + ": more than kMaxDof values");
+  JointVector v(static_cast<int>(n.size()));
+  for (size_t i = 0; i < n.size(); ++i)
+    v(static_cast<int>(i)) = Double(n[i], file, field + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+}  // namespace fields
+
+
 void RefuseUnknown(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
                    const std::string& context) {
   for (const auto& kv : map) {
@@ -31,7 +81,7 @@ void RefuseUnknown(const YAML::Node& map, const std::vector<std::string>& allowe
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    throw ConfigError(yaml::Where(file, kv.first, context + key) + ": unknown key (allowed: " + list + ")");
+    throw ConfigError(fields::Where(file, kv.first, context + key) + ": unknown key (allowed: " + list + ")");
   }
 }
 
@@ -42,14 +92,14 @@ std::string Text(const YAML::Node& map, const std::string& key, const std::strin
     if (required) throw ConfigError(file + ": " + ctx + key + ": missing");
     return "";
   }
-  return yaml::String(n, file, ctx + key);
+  return fields::String(n, file, ctx + key);
 }
 
 std::vector<std::string> Texts(const YAML::Node& n, const std::string& file, const std::string& field) {
   std::vector<std::string> v;
   if (!n) return v;
-  if (!n.IsSequence()) throw ConfigError(yaml::Where(file, n, field) + ": expected a list");
-  for (size_t i = 0; i < n.size(); ++i) v.push_back(yaml::String(n[i], file, field));
+  if (!n.IsSequence()) throw ConfigError(fields::Where(file, n, field) + ": expected a list");
+  for (size_t i = 0; i < n.size(); ++i) v.push_back(fields::String(n[i], file, field));
   return v;
 }
 
@@ -58,7 +108,7 @@ std::vector<MeanStd> Cells(const YAML::Node& n, const std::string& file, const s
   if (!n || !n.IsSequence()) throw ConfigError(file + ": " + field + ": expected a list of [mean, std]");
   std::vector<MeanStd> cells;
   for (size_t i = 0; i < n.size(); ++i) {
-    const JointVector v = yaml::Vector(n[i], file, field, 2);
+    const JointVector v = fields::Vector(n[i], file, field, 2);
     cells.push_back({v(0), v(1), 0});
   }
   return cells;
@@ -90,24 +140,24 @@ PaperClaim ReadClaim(const YAML::Node& c, const std::string& file, size_t index)
   p.arm = Text(c, "arm", file, at, false);
   p.estimate = Text(c, "estimate", file, at, false);
   p.others = Texts(c["others"], file, at + "others");
-  const YAML::Node joints = yaml::Required(c, "joints", file, at);
-  if (!joints.IsSequence()) throw ConfigError(yaml::Where(file, joints, at + "joints") + ": expected a list");
+  const YAML::Node joints = fields::Required(c, "joints", file, at);
+  if (!joints.IsSequence()) throw ConfigError(fields::Where(file, joints, at + "joints") + ": expected a list");
   for (size_t i = 0; i < joints.size(); ++i) {
-    const double j = yaml::Double(joints[i], file, at + "joints");
-    if (j < 1 || j != std::floor(j)) throw ConfigError(yaml::Where(file, joints[i], at + "joints") + ": expected joint numbers from 1");
+    const double j = fields::Double(joints[i], file, at + "joints");
+    if (j < 1 || j != std::floor(j)) throw ConfigError(fields::Where(file, joints[i], at + "joints") + ": expected joint numbers from 1");
     p.joints.push_back(static_cast<int>(j));
   }
-  const YAML::Node sig = yaml::Required(c, "significant", file, at);
+  const YAML::Node sig = fields::Required(c, "significant", file, at);
   p.significant = sig.as<std::string>() == "true";
   if (!p.significant && sig.as<std::string>() != "false")
-    throw ConfigError(yaml::Where(file, sig, at + "significant") + ": expected true or false");
+    throw ConfigError(fields::Where(file, sig, at + "significant") + ": expected true or false");
   if (const YAML::Node v = c["value"]) p.value = v.as<std::string>() == "true";
   p.low = Text(c, "low", file, at, p.kind == "range");
   p.high = Text(c, "high", file, at, p.kind == "range");
   p.expected = Text(c, "expected", file, at, p.kind == "ratio");
-  if (const YAML::Node t = c["tolerance"]) p.tolerance = yaml::Double(t, file, at + "tolerance");
+  if (const YAML::Node t = c["tolerance"]) p.tolerance = fields::Double(t, file, at + "tolerance");
   if (const YAML::Node s = c["setting"]) {
-    if (!s.IsMap()) throw ConfigError(yaml::Where(file, s, at + "setting") + ": expected a mapping");
+    if (!s.IsMap()) throw ConfigError(fields::Where(file, s, at + "setting") + ": expected a mapping");
     for (const auto& kv : s) {
       const std::string key = kv.first.as<std::string>(), text = kv.second.as<std::string>();
       p.setting[key] = IsNumber(text) ? json(std::strtod(text.c_str(), nullptr)) : json(text);
@@ -115,14 +165,14 @@ PaperClaim ReadClaim(const YAML::Node& c, const std::string& file, size_t index)
   }
   const std::vector<std::string> kinds{"better", "best", "no_difference", "not_better", "range", "ratio", "holds"};
   if (std::find(kinds.begin(), kinds.end(), p.kind) == kinds.end())
-    throw ConfigError(yaml::Where(file, c["kind"], at + "kind") + ": expected one of better, best, no_difference, "
+    throw ConfigError(fields::Where(file, c["kind"], at + "kind") + ": expected one of better, best, no_difference, "
                       "not_better, range, ratio, holds, found '" + p.kind + "'");
   const std::vector<std::string> experiments{"free_motion", "hard_contact", "estimation", "identification", "stability", "door"};
   if (std::find(experiments.begin(), experiments.end(), p.experiment) == experiments.end())
-    throw ConfigError(yaml::Where(file, c["experiment"], at + "experiment") + ": expected one of free_motion, "
+    throw ConfigError(fields::Where(file, c["experiment"], at + "experiment") + ": expected one of free_motion, "
                       "hard_contact, estimation, identification, stability, door, found '" + p.experiment + "'");
   if (p.direction != "lower" && p.direction != "higher")
-    throw ConfigError(yaml::Where(file, c["direction"], at + "direction") + ": expected lower or higher");
+    throw ConfigError(fields::Where(file, c["direction"], at + "direction") + ": expected lower or higher");
   if ((p.kind == "better" || p.kind == "not_better" || p.kind == "ratio" || p.kind == "no_difference") && p.others.empty())
     throw ConfigError(file + ": " + at + "others: missing (needed by kind " + p.kind + ")");
   for (const std::string* bound : {&p.low, &p.high})
@@ -157,27 +207,27 @@ PaperClaims LoadPaperClaims(const std::string& path_in) {
   RefuseUnknown(root, {"claims", "tables"}, path, "");
   PaperClaims paper;
   paper.file = path;
-  const YAML::Node claims = yaml::Required(root, "claims", path);
-  if (!claims.IsSequence()) throw ConfigError(yaml::Where(path, claims, "claims") + ": expected a list");
+  const YAML::Node claims = fields::Required(root, "claims", path);
+  if (!claims.IsSequence()) throw ConfigError(fields::Where(path, claims, "claims") + ": expected a list");
   for (size_t i = 0; i < claims.size(); ++i) {
     paper.claims.push_back(ReadClaim(claims[i], path, i));
     for (size_t k = 0; k + 1 < paper.claims.size(); ++k)
       if (paper.claims[k].id == paper.claims.back().id)
-        throw ConfigError(yaml::Where(path, claims[i]["id"], "claims[" + std::to_string(i) + "].id") + ": '" +
+        throw ConfigError(fields::Where(path, claims[i]["id"], "claims[" + std::to_string(i) + "].id") + ": '" +
                           paper.claims.back().id + "' is used twice");
   }
-  const YAML::Node tables = yaml::Required(root, "tables", path);
+  const YAML::Node tables = fields::Required(root, "tables", path);
   RefuseUnknown(tables, {"table1", "table3"}, path, "tables.");
-  const YAML::Node t1 = yaml::Required(tables, "table1", path, "tables.");
+  const YAML::Node t1 = fields::Required(tables, "table1", path, "tables.");
   for (const auto& kv : t1) {
     const std::string arm = kv.first.as<std::string>();
     paper.table1[arm] = Cells(kv.second, path, "tables.table1." + arm);
   }
-  const YAML::Node t3 = yaml::Required(tables, "table3", path, "tables.");
+  const YAML::Node t3 = fields::Required(tables, "table3", path, "tables.");
   RefuseUnknown(t3, {"joints", "controllers"}, path, "tables.table3.");
-  const JointVector joints = yaml::Vector(yaml::Required(t3, "joints", path, "tables.table3."), path, "tables.table3.joints", -1);
+  const JointVector joints = fields::Vector(fields::Required(t3, "joints", path, "tables.table3."), path, "tables.table3.joints", -1);
   for (int i = 0; i < joints.size(); ++i) paper.table3_joints.push_back(static_cast<int>(joints(i)));
-  for (const auto& kv : yaml::Required(t3, "controllers", path, "tables.table3.")) {
+  for (const auto& kv : fields::Required(t3, "controllers", path, "tables.table3.")) {
     const std::string c = kv.first.as<std::string>();
     paper.table3_controllers.push_back(c);
     RefuseUnknown(kv.second, {"leader", "follower"}, path, "tables.table3.controllers." + c + ".");

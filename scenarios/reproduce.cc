@@ -126,7 +126,7 @@ int Reproduce(const ReproduceOptions& o) {
     std::vector<ExperimentConfig> experiments;
     for (const char* f : {"scenarios/free_motion.yaml", "scenarios/free_motion_cf0.3.yaml", "scenarios/hard_contact.yaml"}) {
       ExperimentConfig e = LoadExperiment(ModelPath(f));
-      e.parameters_dir = parameters_dir;
+      e.bilateral.parameters_dir = parameters_dir;
       e.Validate();
       experiments.push_back(e);
     }
@@ -147,7 +147,7 @@ int Reproduce(const ReproduceOptions& o) {
     ++step;
     say(std::string("door opening, six controllers") + (o.render ? ", with renders" : ", renders off"));
     DoorStudyConfig c = LoadDoorStudy(ModelPath("scenarios/door.yaml"));
-    c.settings.parameters_dir = parameters_dir;
+    c.settings.bilateral.parameters_dir = parameters_dir;
     c.Validate();
     const std::string dir = (root / "door").string();
     DoorStudyResult r;
@@ -169,7 +169,7 @@ int Reproduce(const ReproduceOptions& o) {
     // 0.25 stable), on 4c-DC in hard contact; the values the claims name are always included.
     const ExperimentConfig e = [&] {
       ExperimentConfig x = LoadExperiment(ModelPath("scenarios/hard_contact.yaml"));
-      x.parameters_dir = parameters_dir;
+      x.bilateral.parameters_dir = parameters_dir;
       return x;
     }();
     std::map<std::string, std::set<double>> values{{"cf", {0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0}},

@@ -131,7 +131,7 @@ TEST(PaperClaims, AgreementNeedsTheDirectionAndTheClaimedSignificance) {
 
 TEST(PaperClaims, StabilityClaimsReadTheSweeps) {
   ExperimentConfig e = LoadExperiment(ScenarioFile("hard_contact.yaml"));
-  e.gains.kp(1) = 2000.0;  // Cp of the report comes from the configured gains
+  e.bilateral.leader.gains.kp(1) = e.bilateral.follower.gains.kp(1) = 2000.0;  // Cp of the report: the configured gains
   std::vector<SweepPoint> points(2);
   points[0].value = 0.5;
   points[0].metrics.z11 = JointVector::Constant(4, 3900.0);

@@ -1,5 +1,6 @@
 #include <s4c/scenarios/evaluation.h>
 
+#include <s4c/controller/run/log.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/format.h>
 #include <s4c/scenarios/settings.h>
@@ -343,22 +344,33 @@ std::string WriteSweepReport(const std::string& out, const ExperimentConfig& e, 
   const json s = SweepMetrics(e, controller, parameter, magnitude, points);
   const std::string base = (fs::path(out) / ("sweep_" + parameter)).string();
   {
-    // The plot's input, from the metrics.
-    std::ofstream csv(base + ".csv");
+    // The plot's input, from the metrics: one row per swept value.
     const int dof = static_cast<int>(PositionGains(e).kp.size());
-    csv << parameter << ",stable,faults,max_position_error_rad,min_energy_J";
-    for (int j = 1; j <= dof; ++j) csv << ",z11_" << j;
-    if (parameter == "cf")
-      for (int j = 1; j <= dof; ++j) csv << ",cp_over_one_minus_cf_" << j;
-    csv << "\n";
+    Log csv;
+    const int value = csv.AddScalar(parameter, "1", parameter == "cf" ? "force gain Cf" : "acceleration scale alpha");
+    const int stable = csv.AddScalar("stable", "1", "1: no fault and |q_l - q_f| < 0.5 rad");
+    const int faults = csv.AddScalar("faults", "1", "cycles with a fault");
+    const int error = csv.AddScalar("max_position_error", "rad", "largest |q_l - q_f|");
+    const int energy = csv.AddScalar("min_energy", "J", "smallest energy the two-port absorbed");
+    const int z11 = csv.AddJoints("z11", "N m/rad", dof, "maximum transmittable impedance");
+    const int cp = parameter == "cf" ? csv.AddJoints("cp_over_one_minus_cf", "N m/rad", dof, "Cp / (1 - Cf)") : -1;
+    csv.Reserve(s["points"].size());
     for (const auto& p : s["points"]) {
-      csv << JsonDouble(p, "value") << "," << p.value("stable", false) << "," << p.value("faults", 0) << ","
-          << JsonDouble(p, "max_position_error") << "," << JsonDouble(p, "min_energy");
-      for (int j = 0; j < dof; ++j) csv << "," << JsonDouble(p["z11"], static_cast<size_t>(j));
-      if (parameter == "cf")
-        for (int j = 0; j < dof; ++j) csv << "," << JsonDouble(p["cp_over_one_minus_cf"], static_cast<size_t>(j));
-      csv << "\n";
+      csv.NewRow();
+      csv.Set(value, JsonDouble(p, "value"));
+      csv.Set(stable, p.value("stable", false) ? 1.0 : 0.0);
+      csv.Set(faults, p.value("faults", 0));
+      csv.Set(error, JsonDouble(p, "max_position_error"));
+      csv.Set(energy, JsonDouble(p, "min_energy"));
+      Eigen::VectorXd v(dof), w(dof);
+      for (int j = 0; j < dof; ++j) {
+        v(j) = JsonDouble(p["z11"], static_cast<size_t>(j));
+        if (cp >= 0) w(j) = JsonDouble(p["cp_over_one_minus_cf"], static_cast<size_t>(j));
+      }
+      csv.Set(z11, v);
+      if (cp >= 0) csv.Set(cp, w);
     }
+    WriteCsv(csv, base + ".csv");
   }
   // metrics.json of the sweep folder holds every parameter swept into it.
   const fs::path metrics_file = fs::path(out) / "metrics.json";

@@ -1,5 +1,6 @@
 #include <s4c/scenarios/identification_report.h>
 
+#include <s4c/controller/run/log.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/format.h>
 #include <s4c/scenarios/scoring.h>
@@ -196,20 +197,20 @@ std::string WriteIdentificationReport(const std::string& dir, const std::vector<
     // Validation trajectory 1, measured versus predicted: the data of the plot.
     const ValidationRun& v = r.validation[0];
     const std::string csv = (fs::path(dir) / ("validation_" + r.arm + ".csv")).string();
-    std::ofstream f(csv);
     const int n = static_cast<int>(v.nrmse_ols.size());
-    f << "t";
-    for (int j2 = 1; j2 <= n; ++j2) f << ",tau" << j2;
-    for (int j2 = 1; j2 <= n; ++j2) f << ",pred" << j2;
-    f << "\n";
     const Eigen::Index m = v.tau.size() / n;
+    Log log;
+    const int t = log.AddScalar("t", "s", "time after trimming");
+    const int tau = log.AddJoints("tau", "N m", n, "measured torque (processed)");
+    const int pred = log.AddJoints("predicted", "N m", n, "the OLS model's prediction Y_b pi_b");
+    log.Reserve(static_cast<std::size_t>(m));
     for (Eigen::Index s = 0; s < m; ++s) {
-      f << Num(s * 0.002, 3, 'f');
-      for (int k = 0; k < n; ++k) f << "," << v.tau(s * n + k);
-      for (int k = 0; k < n; ++k) f << "," << v.predicted_ols(s * n + k);
-      f << "\n";
+      log.NewRow();
+      log.Set(t, s * 0.002);
+      log.Set(tau, v.tau.segment(s * n, n));
+      log.Set(pred, v.predicted_ols.segment(s * n, n));
     }
-    f.close();
+    WriteCsv(log, csv);
     const std::string png = "validation_" + r.arm + ".png";
     const std::string note =
         RunPlotScript("plot_identification.py", {csv, (fs::path(dir) / png).string(), r.arm + ": validation trajectory 1"});

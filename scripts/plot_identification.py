@@ -2,7 +2,7 @@
 """Measured versus predicted joint torque of one validation trajectory, one panel per joint.
 
 usage: plot_identification.py validation.csv out.png [title]
-The CSV has columns t, tau1..taun (measured), pred1..predn (Y_b pi_b with the OLS estimate).
+The CSV (an s4c log) has columns t[s], tau.J1..Jn (measured), predicted.J1..Jn (Y_b pi_b with the OLS estimate).
 """
 import csv
 import sys
@@ -16,16 +16,17 @@ def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     with open(sys.argv[1]) as f:
-        rows = list(csv.DictReader(f))
+        # s4c log CSV: headers `<channel>.<column>[<unit>]`; keyed here without the unit.
+        rows = [{k.split("[")[0]: v for k, v in r.items()} for r in csv.DictReader(f)]
     if not rows:
         sys.exit(f"{sys.argv[1]}: no data")
-    n = sum(1 for k in rows[0] if k.startswith("tau"))
+    n = sum(1 for k in rows[0] if k.startswith("tau."))
     t = [float(r["t"]) for r in rows]
     fig, axes = plt.subplots(n, 1, figsize=(8, 1.9 * n), sharex=True)
     for j in range(n):
         ax = axes[j] if n > 1 else axes
-        ax.plot(t, [float(r[f"tau{j + 1}"]) for r in rows], color="0.2", lw=1.2, label="measured")
-        ax.plot(t, [float(r[f"pred{j + 1}"]) for r in rows], color="tab:orange", lw=1.0, ls="--",
+        ax.plot(t, [float(r[f"tau.J{j + 1}"]) for r in rows], color="0.2", lw=1.2, label="measured")
+        ax.plot(t, [float(r[f"predicted.J{j + 1}"]) for r in rows], color="tab:orange", lw=1.0, ls="--",
                 label="predicted $Y_b \\hat\\pi_b$")
         ax.set_ylabel(f"J{j + 1} [N m]")
         ax.grid(alpha=0.3)

@@ -17,19 +17,20 @@ import matplotlib.pyplot as plt  # noqa: E402
 def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
-    rows = list(csv.DictReader(open(sys.argv[1])))
+    # s4c log CSV: headers `<channel>.<column>[<unit>]`; keyed here without the unit.
+    rows = [{k.split("[")[0]: v for k, v in r.items()} for r in csv.DictReader(open(sys.argv[1]))]
     param = list(rows[0])[0]
     x = [float(r[param]) for r in rows]
     stable = [r["stable"] == "1" for r in rows]
-    z11 = [float(r["z11_2"]) for r in rows]
-    energy = [float(r["min_energy_J"]) for r in rows]
+    z11 = [float(r["z11.J2"]) if r["z11.J2"] else math.nan for r in rows]
+    energy = [float(r["min_energy"]) for r in rows]
     fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.4))
     a.plot(x, z11, "o-", label="Z11 at J2 (sim)")
     for xi, zi, s in zip(x, z11, stable):
         if not s:
             a.plot(xi, zi, "rx", ms=10)
-    if param == "cf" and "cp_over_one_minus_cf_2" in rows[0]:
-        pairs = [(xi, float(r["cp_over_one_minus_cf_2"])) for xi, r in zip(x, rows)]
+    if param == "cf" and "cp_over_one_minus_cf.J2" in rows[0]:
+        pairs = [(xi, float(r["cp_over_one_minus_cf.J2"] or "nan")) for xi, r in zip(x, rows)]
         pairs = [(xi, e) for xi, e in pairs if math.isfinite(e)]
         a.plot([p[0] for p in pairs], [p[1] for p in pairs], "k--", lw=1, label="Cp / (1 - Cf)")
     a.set_xlabel(param)

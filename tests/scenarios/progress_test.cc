@@ -106,5 +106,26 @@ TEST(Progress, ACommandsProgressInALogFileIsOneLinePerStep) {
   fs::remove_all(dir);
 }
 
+// A door run (24 s simulated, about 90 s with renders) reports from inside the run, every 4 s
+// of simulated time, not only between controllers.
+TEST(Progress, ADoorRunReportsFromInsideTheRun) {
+  const fs::path dir = fs::temp_directory_path() / ("s4c_progress_door_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cmd = std::string(S4C_S4C_BINARY) + " door --controllers 4c-DC --no-render --out " + dir.string() +
+                          " > " + (dir / "out.txt").string() + " 2> " + (dir / "err.txt").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(dir / "err.txt");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(text.find('\r'), std::string::npos) << text;
+  int inside = 0;
+  for (const auto& line : Lines(text)) {
+    EXPECT_THAT(line, HasSubstr("door")) << text;
+    inside += line.find("4c-DC, t = ") != std::string::npos;
+  }
+  EXPECT_GE(inside, 5) << text;  // t = 4, 8, ..., 24 s
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace s4c::scenarios

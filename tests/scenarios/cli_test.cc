@@ -3,6 +3,8 @@
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/config.h>
 
+#include "tests/support/run_command.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -17,22 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;
-};
-
+using Result = testing::CommandResult;
 // Runs `s4c args`, capturing stdout and stderr together.
-Result S4c(const std::string& args) {
-  const std::string cmd = std::string(S4C_S4C_BINARY) + " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), &pclose);
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
-  const int status = pclose(pipe.release());
-  return {WEXITSTATUS(status), out};
-}
+Result S4c(const std::string& args) { return testing::RunS4c(args); }
 
 std::string ModelFile(const std::string& rel) { return std::string(S4C_MODELS_DIR) + "/" + rel; }
 

@@ -1,5 +1,7 @@
 // `s4c model mjcf` prints a model MuJoCo loads as it is, with the arm's controlled joints.
 
+#include "tests/support/run_command.h"
+
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -12,15 +14,8 @@
 
 namespace {
 
-std::string S4c(const std::string& args) {
-  const std::string cmd = std::string(S4C_S4C_BINARY) + " " + args + " 2>/dev/null";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), &pclose);
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
-  return out;
-}
+// The program's stdout alone (its warnings go to stderr).
+std::string S4c(const std::string& args) { return s4c::testing::RunCommand("{ " + std::string(S4C_S4C_BINARY) + " " + args + " 2>/dev/null; }").out; }
 
 TEST(ModelMjcf, PrintsAModelMujocoLoads) {
   for (const char* arm : {"leader", "follower"}) {

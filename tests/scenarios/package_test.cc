@@ -1,6 +1,8 @@
 // s4c as a package: the installed tree, the s4c program run outside the checkout and from any
 // working directory, the main job's script, and files reported by the path the user typed.
 
+#include "tests/support/run_command.h"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -19,23 +21,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;
-};
+using Result = testing::CommandResult;
 
 // Runs `command` with /bin/sh, capturing stdout and stderr together. S4C_DATA and S4C_MODELS
 // are unset, so that the programs find their data on their own.
-Result Sh(const std::string& command) {
-  const std::string cmd = "unset S4C_DATA S4C_MODELS; " + command + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), &pclose);
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
-  const int status = pclose(pipe.release());
-  return {WEXITSTATUS(status), out};
-}
+Result Sh(const std::string& command) { return testing::RunCommand("unset S4C_DATA S4C_MODELS; " + command); }
 
 std::string Quote(const fs::path& p) { return "'" + p.string() + "'"; }
 

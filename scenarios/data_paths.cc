@@ -31,8 +31,18 @@ std::string BesideProgram() {
 
 }  // namespace
 
+namespace {
+std::string& ProgramDataDir() {
+  static std::string dir;
+  return dir;
+}
+}  // namespace
+
+void SetDataDir(const std::string& dir) { ProgramDataDir() = dir; }
+
 std::string DataDir() {
   if (std::string env = Env("S4C_DATA"); !env.empty()) return env;
+  if (!ProgramDataDir().empty()) return ProgramDataDir();
   static const std::string beside = BesideProgram();
   return beside.empty() ? S4C_INSTALL_FULL_DATADIR : beside;
 }

@@ -10,9 +10,14 @@
 
 namespace s4c::scenarios {
 
-/// The data root, the first of: $S4C_DATA; <directory of this program>/../share/s4c, if it
-/// exists; the install data folder this build was configured with (<prefix>/share/s4c).
+/// The data root, the first of: $S4C_DATA; the folder given to SetDataDir; <directory of this
+/// program>/../share/s4c, if it exists; the install data folder this build was configured with
+/// (<prefix>/share/s4c).
 std::string DataDir();
+
+/// For a program built out of tree against the installed package, whose executable is not in
+/// <prefix>/bin: the package's data folder (s4cConfig.cmake's s4c_DATA_DIR). $S4C_DATA still wins.
+void SetDataDir(const std::string& dir);
 
 /// The models/ folder: $S4C_MODELS if set, else DataDir()/models.
 std::string ModelsDir();

@@ -77,6 +77,8 @@ int main(int argc, char** argv) {
     }
   }
   try {
+    // This program is not in the package's bin/: tell the library where the package's data is.
+    s4c::scenarios::SetDataDir(S4C_DATA_DIR);
     // J1-J4 damping [N m s/rad], one value per joint, >= 0.
     const s4c::JointVector damping = s4c::scenarios::ParseVector(damping_text, "--damping");
     if (damping.size() != 4 || (damping.array() < 0).any())

@@ -1,6 +1,7 @@
 #include <s4c/controller/plant.h>
 
 #include <cmath>
+#include <limits>
 
 namespace s4c {
 
@@ -45,6 +46,24 @@ void ArmPlant::Validate(int dof, const std::string& where) const {
   if (!(velocity_cutoff > 0) || !std::isfinite(velocity_cutoff))
     throw FieldError(&velocity_cutoff, where + ": velocity_cutoff",
                      "expected > 0 rad/s, found " + FormatNumber(velocity_cutoff));
+}
+
+JointVector DriveTorqueLimits(const ArmPlant& plant, const JointVector& effort) {
+  JointVector limit = plant.torque_limit;
+  for (int k = 0; k < limit.size(); ++k) {
+    if (limit(k) <= 0 && k < effort.size()) limit(k) = effort(k);
+    if (limit(k) <= 0) limit(k) = std::numeric_limits<double>::infinity();
+  }
+  return limit;
+}
+
+Status DriveCommand(const ArmPlant& plant, const JointVector& limit, const JointVector& tau, JointVector* cmd) noexcept {
+  if (tau.size() != limit.size()) return Status::kBadSize;
+  if (!tau.allFinite()) return Status::kNotFinite;
+  *cmd = tau;
+  const Status s = Saturate(cmd, limit);
+  for (int k = 0; k < cmd->size(); ++k) (*cmd)(k) = Quantize((*cmd)(k), plant.torque_resolution(k));
+  return s;
 }
 
 }  // namespace s4c

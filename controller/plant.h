@@ -5,6 +5,7 @@
 
 #include <s4c/controller/common.h>
 
+#include <cmath>
 #include <string>
 
 namespace s4c {
@@ -53,5 +54,19 @@ struct ArmPlant {
   /// negative or NaN, or stiction < coulomb.
   void Validate(int dof, const std::string& where) const;
 };
+
+/// `x` at a resolution of `step` (0: exact): an encoder count, a torque command count.
+/// Real-time safe.
+inline double Quantize(double x, double step) noexcept { return step > 0 ? step * std::nearbyint(x / step) : x; }
+
+/// The torque limit of each joint's drive: plant.torque_limit where it is set (> 0), else the
+/// URDF effort limit `effort` where that is set, else unlimited [N m]. Configure time.
+JointVector DriveTorqueLimits(const ArmPlant& plant, const JointVector& effort);
+
+/// What the drives take of a commanded torque `tau`: kBadSize or kNotFinite for a torque of the
+/// wrong size or not finite (`cmd` left as it was: the backend then holds); else `cmd` = tau
+/// saturated to `limit` and quantized to plant.torque_resolution, and kLimit if it saturated.
+/// Shared by every simulated backend (sim::SimArm, FakeArm). Real-time safe.
+Status DriveCommand(const ArmPlant& plant, const JointVector& limit, const JointVector& tau, JointVector* cmd) noexcept;
 
 }  // namespace s4c

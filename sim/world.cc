@@ -16,10 +16,6 @@ namespace {
 // mjData::warning (World::warning_count(), and Step's instability check).
 void CountOnlyWarning(const char*) {}
 
-double Quantize(double x, double step) noexcept {
-  return step > 0 ? step * std::nearbyint(x / step) : x;
-}
-
 void AddToVfs(mjVFS* vfs, const std::string& name, const std::string& text) {
   if (mj_makeEmptyFileVFS(vfs, name.c_str(), static_cast<int>(text.size())) != 0)
     throw ConfigError("scene: cannot add '" + name + "' to MuJoCo's virtual file system (duplicate name?)");
@@ -151,12 +147,7 @@ World::World(const SceneConfig& config) : config_(config) {
     arm.tau_contact_.setZero(n);
     arm.ddq_true_.setZero(n);
     arm.tau_external_.setZero(n);
-    arm.tau_limit_ = arm.plant_.torque_limit;
-    const JointVector effort = arm.model_->effort_limits();
-    for (int k = 0; k < n; ++k) {
-      if (arm.tau_limit_(k) <= 0) arm.tau_limit_(k) = effort(k);
-      if (arm.tau_limit_(k) <= 0) arm.tau_limit_(k) = std::numeric_limits<double>::infinity();
-    }
+    arm.tau_limit_ = DriveTorqueLimits(arm.plant_, arm.model_->effort_limits());
     arm.velocity_ = BackwardDifferenceVelocity(arm.plant_.velocity_cutoff, config_.control_period, n);
     arm.q_meas_.setZero(n);
     arm.dq_meas_.setZero(n);
@@ -358,17 +349,8 @@ Status SimArm::Read(ArmState* state) noexcept {
 }
 
 Status SimArm::Write(const JointVector& tau) noexcept {
-  if (tau.size() != dof_) {
-    Hold();
-    return Status::kBadSize;
-  }
-  if (!tau.allFinite()) {
-    Hold();
-    return Status::kNotFinite;
-  }
-  tau_cmd_ = tau;
-  const Status s = Saturate(&tau_cmd_, tau_limit_);
-  for (int k = 0; k < dof_; ++k) tau_cmd_(k) = Quantize(tau_cmd_(k), plant_.torque_resolution(k));
+  const Status s = DriveCommand(plant_, tau_limit_, tau, &tau_cmd_);
+  if (s == Status::kBadSize || s == Status::kNotFinite) Hold();
   return s;
 }
 

@@ -5,12 +5,6 @@
 #include <string>
 
 namespace s4c {
-namespace {
-
-double Quantize(double x, double step) noexcept { return step > 0 ? step * std::nearbyint(x / step) : x; }
-
-}  // namespace
-
 FakeArm::FakeArm(const RobotModel& model, const ArmPlant& plant, double period, const JointVector& q0, int substeps)
     : model_(model), plant_(plant), period_(period), substeps_(substeps), ws_(model), ldlt_(model.dof()) {
   const int n = model.dof();
@@ -24,12 +18,7 @@ FakeArm::FakeArm(const RobotModel& model, const ArmPlant& plant, double period, 
   q_ = q0;
   for (JointVector* v : {&dq_, &ddq_, &tau_cmd_, &tau_applied_, &tau_ext_, &bias_, &zero_, &rhs_, &unit_, &dq_meas_}) v->setZero(n);
   M_.setZero(n, n);
-  tau_limit_ = plant.torque_limit;
-  const JointVector effort = model.effort_limits();
-  for (int k = 0; k < n; ++k) {
-    if (tau_limit_(k) <= 0) tau_limit_(k) = effort(k);
-    if (tau_limit_(k) <= 0) tau_limit_(k) = std::numeric_limits<double>::infinity();
-  }
+  tau_limit_ = DriveTorqueLimits(plant, model.effort_limits());
   velocity_ = BackwardDifferenceVelocity(plant.velocity_cutoff, period, n);
   q_meas_.resize(n);
   for (int k = 0; k < n; ++k) q_meas_(k) = Quantize(q_(k), plant_.encoder_resolution(k));
@@ -47,17 +36,8 @@ Status FakeArm::Read(ArmState* state) noexcept {
 }
 
 Status FakeArm::Write(const JointVector& tau) noexcept {
-  if (tau.size() != dof()) {
-    Hold();
-    return Status::kBadSize;
-  }
-  if (!tau.allFinite()) {
-    Hold();
-    return Status::kNotFinite;
-  }
-  tau_cmd_ = tau;
-  const Status s = Saturate(&tau_cmd_, tau_limit_);
-  for (int k = 0; k < dof(); ++k) tau_cmd_(k) = Quantize(tau_cmd_(k), plant_.torque_resolution(k));
+  const Status s = DriveCommand(plant_, tau_limit_, tau, &tau_cmd_);
+  if (s == Status::kBadSize || s == Status::kNotFinite) Hold();
   return s;
 }
 

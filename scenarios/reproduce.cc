@@ -124,7 +124,7 @@ int Reproduce(const ReproduceOptions& o) {
     ++step;
     say("transparency evaluation: free motion (Cf 0.5 and 0.3) and hard contact, six controllers");
     std::vector<ExperimentConfig> experiments;
-    for (const char* f : {"scenarios/free_motion.yaml", "scenarios/free_motion_cf0.3.yaml", "scenarios/hard_contact.yaml"}) {
+    for (const std::string& f : kEvaluationFiles) {
       ExperimentConfig e = LoadExperiment(ModelPath(f));
       e.bilateral.parameters_dir = parameters_dir;
       e.Validate();
@@ -146,7 +146,7 @@ int Reproduce(const ReproduceOptions& o) {
   if (wanted("door")) {
     ++step;
     say(std::string("door opening, six controllers") + (o.render ? ", with renders" : ", renders off"));
-    DoorStudyConfig c = LoadDoorStudy(ModelPath("scenarios/door.yaml"));
+    DoorStudyConfig c = LoadDoorStudy(ModelPath(kDoorFile));
     c.settings.bilateral.parameters_dir = parameters_dir;
     c.Validate();
     const std::string dir = (root / "door").string();
@@ -168,7 +168,7 @@ int Reproduce(const ReproduceOptions& o) {
     // The stability limits of the paper (Cf = 1 unstable, Cf = 0.5 passive; alpha = 1 unstable,
     // 0.25 stable), on 4c-DC in hard contact; the values the claims name are always included.
     const ExperimentConfig e = [&] {
-      ExperimentConfig x = LoadExperiment(ModelPath("scenarios/hard_contact.yaml"));
+      ExperimentConfig x = LoadExperiment(ModelPath(kSweepFile));
       x.bilateral.parameters_dir = parameters_dir;
       return x;
     }();

@@ -6,8 +6,18 @@
 // III marked against the paper's, the key frames this run rendered.
 
 #include <string>
+#include <vector>
 
 namespace s4c::scenarios {
+
+/// The scenario files of the paper's experiments, as the main job and the commands run them by
+/// default: free motion at the paper's Cf = 0.5 and at the sim's stable 0.3, hard contact; the
+/// door study; the sweeps' scenario.
+inline const std::vector<std::string> kEvaluationFiles{"scenarios/free_motion.yaml",
+                                                       "scenarios/free_motion_cf0.3.yaml",
+                                                       "scenarios/hard_contact.yaml"};
+inline const std::string kDoorFile = "scenarios/door.yaml";
+inline const std::string kSweepFile = "scenarios/hard_contact.yaml";
 
 struct ReproduceOptions {
   std::string out = "results";                 ///< results folder

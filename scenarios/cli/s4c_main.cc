@@ -571,8 +571,7 @@ int main(int argc, char** argv) {
   identify->add_option("--params-dir", ia.params_dir, "where to write <arm>.yaml (default: models/ident)");
 
   CLI::App* evaluate = app.add_subcommand("evaluate", "every controller on every trial of the scenario files: metrics, report, bar charts");
-  std::vector<std::string> eval_files{"scenarios/free_motion.yaml", "scenarios/free_motion_cf0.3.yaml",
-                                      "scenarios/hard_contact.yaml"};
+  std::vector<std::string> eval_files = kEvaluationFiles;
   std::string eval_out = "results/evaluate";
   EvaluateOverrides eval_set;
   evaluate->add_option("scenarios", eval_files, "scenario files (default: free motion at the paper's Cf = 0.5 and at the sim's stable 0.3, hard contact)");
@@ -582,7 +581,7 @@ int main(int argc, char** argv) {
   evaluate->add_option("--controllers", eval_set.controllers, "comma-separated subset, e.g. 2c-GC,4c-DC (default: each file's)");
 
   CLI::App* sweep = app.add_subcommand("sweep", "sweep Cf or alpha on a scenario: where stability and passivity end");
-  std::string sweep_file = "scenarios/hard_contact.yaml", sweep_param = "cf", sweep_controller = "4c-DC",
+  std::string sweep_file = kSweepFile, sweep_param = "cf", sweep_controller = "4c-DC",
               sweep_out = "results/sweep", sweep_values = "0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0";
   int sweep_magnitude = 0;
   sweep->add_option("--scenario", sweep_file, "scenario file")->capture_default_str();
@@ -594,7 +593,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", sweep_out, "results folder")->capture_default_str();
 
   CLI::App* door = app.add_subcommand("door", "the door-opening case study: every controller, scored, plotted and rendered");
-  std::string door_file = "scenarios/door.yaml", door_out = "results/door";
+  std::string door_file = kDoorFile, door_out = "results/door";
   DoorOverrides door_set;
   bool door_no_render = false;
   door->add_option("--scenario", door_file, "door scenario file")->capture_default_str();

@@ -5,6 +5,8 @@
 #include <s4c/sim/offscreen_renderer.h>
 #include <s4c/sim/video_writer.h>
 #include <s4c/sim/world.h>
+#include <s4c/sim/lockstep_clock.h>
+#include <s4c/controller/run/run_loop.h>
 #include "tests/support/alloc_guard.h"
 
 #include <gtest/gtest.h>
@@ -159,24 +161,34 @@ TEST(SimArm, TrueContactTorqueIsTheContactForceThroughTheJacobian) {
   World world(scene);
   SimArm& arm = world.arm("follower");
   DynamicsWorkspace ws(arm.model());
-  JointVector g, tau(4);
-  ArmState s;
-  // Gravity minus a downward push on J2 presses the forearm onto the floor.
-  for (int i = 0; i < 2500; ++i) {
-    arm.Read(&s);
-    GravityTorque(arm.model(), ws, arm.TrueQ(), &g);
-    tau = g;
-    tau(1) += 6.0;  // J2 pushes the arm down (gravity acts towards +J2 here)
-    for (int k : {0, 2, 3}) tau(k) = g(k) + 100.0 * (scene.arms[1].q_initial(k) - s.q(k)) - 10.0 * s.dq(k);
-    arm.Write(tau);
-    world.Step();
-    // The leader just holds still (ideal plant, exact gravity).
-    SimArm& leader = world.arm("leader");
-    DynamicsWorkspace wl(leader.model());
-    JointVector gl;
-    GravityTorque(leader.model(), wl, leader.TrueQ(), &gl);
-    leader.Write(gl);
-  }
+  JointVector g;
+  // Gravity minus a downward push on J2 presses the forearm onto the floor; J1, J3, J4 hold
+  // their pose with a PD. The leader just holds still (ideal plant, exact gravity).
+  class PushDown final : public Controller {
+   public:
+    PushDown(const RobotModel& model, const JointVector& pose, double push) : model_(model), ws_(model), pose_(pose), push_(push) {}
+    int dof() const noexcept override { return model_.dof(); }
+    void Reset(const ArmState&) noexcept override {}
+    Status Update(const ArmState& s, const Message*, JointVector* tau, Message*) noexcept override {
+      GravityTorque(model_, ws_, s.q, &g_);
+      *tau = g_;
+      if (push_ == 0) return Status::kOk;
+      (*tau)(1) += push_;  // J2 pushes the arm down (gravity acts towards +J2 here)
+      for (int k : {0, 2, 3}) (*tau)(k) = g_(k) + 100.0 * (pose_(k) - s.q(k)) - 10.0 * s.dq(k);
+      return Status::kOk;
+    }
+    Fault fault() const noexcept override { return Fault::kNone; }
+
+   private:
+    const RobotModel& model_;
+    DynamicsWorkspace ws_;
+    JointVector pose_, g_;
+    double push_;
+  };
+  PushDown follower(arm.model(), scene.arms[1].q_initial, 6.0), leader(world.arm("leader").model(), scene.arms[0].q_initial, 0.0);
+  LockstepClock clock(world);
+  RunLoop loop({{"leader", &world.arm("leader"), &leader}, {"follower", &arm, &follower}}, clock);
+  loop.Run(2500);
   const int tool = mj_name2id(world.model(), mjOBJ_SITE, "follower/wam_tool");
   ASSERT_GT(world.data()->ncon, 0) << "the follower should rest on the floor; q " << arm.TrueQ().transpose() << " tool z " << world.data()->site_xpos[3 * tool + 2];
   EXPECT_LT(arm.TrueDq().cwiseAbs().maxCoeff(), 1e-3);

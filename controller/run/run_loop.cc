@@ -24,6 +24,7 @@ void RunLoop::Reset() noexcept {
   for (std::size_t i = 0; i < arms_.size(); ++i) {
     Slot& s = slots_[i];
     s.state = ArmState::Zero(arms_[i].backend->dof());
+    arms_[i].backend->Resume();
     arms_[i].backend->Read(&s.state);
     arms_[i].controller->Reset(s.state);
     s.tau.setZero(arms_[i].backend->dof());
@@ -45,10 +46,13 @@ Status RunLoop::Cycle(LoopHooks* hooks) noexcept {
     backend.Read(&s.state);
     s.got = link_ && link_->Receive(i, cycle_, &s.in);
     s.status = arms_[i].controller->Update(s.state, s.got ? &s.in : nullptr, &s.tau, &s.out);
-    if (s.status == Status::kFault)
+    if (s.status == Status::kFault) {
       backend.Hold();
-    else
-      backend.Write(s.tau);
+    } else {
+      // A torque the backend refuses (wrong size, not finite) has made it hold: a fault.
+      const Status w = backend.Write(s.tau);
+      if (w == Status::kBadSize || w == Status::kNotFinite) s.status = Status::kFault;
+    }
     worst = Worse(worst, s.status);
   }
   if (link_)
@@ -72,14 +76,14 @@ void RunLoop::Bookkeep(Status worst) noexcept {
   if (first_.happened) return;
   first_.happened = true;
   first_.cycle = cycle_;
-  first_.t = slots_[0].state.t;
+  first_.clock_status = clock_status_;
   for (int i = 0; i < n && first_.arm < 0; ++i)
     if (slots_[i].status == Status::kFault) {
       first_.arm = i;
       first_.fault = arms_[i].controller->fault();
       first_.joint = arms_[i].controller->fault_joint();
-      first_.t = slots_[i].state.t;
     }
+  first_.t = slots_[std::max(first_.arm, 0)].state.t;
   const std::uint64_t count = std::min<std::uint64_t>(cycle_ + 1, FirstFault::kHistory);
   first_.history = static_cast<int>(count);
   for (std::uint64_t k = 0; k < count; ++k) {
@@ -104,7 +108,7 @@ std::string RunLoop::DescribeFirstFault() const {
   char b[160];
   std::string d;
   if (first_.arm < 0) {
-    std::snprintf(b, sizeof(b), "clock: %s, t = %.3f s (cycle %llu)", ToString(clock_status_), first_.t,
+    std::snprintf(b, sizeof(b), "clock: %s, t = %.3f s (cycle %llu)", ToString(first_.clock_status), first_.t,
                   static_cast<unsigned long long>(first_.cycle));
     d = b;
   } else {
@@ -143,8 +147,10 @@ ArmChannels ArmChannels::Add(Log* log, const std::string& p, int dof) {
   c.dq = log->AddJoints(p + "dq", "rad/s", dof, "velocity as the arm reports it (backward difference, low-pass)");
   c.tau_cmd = log->AddJoints(p + "tau_cmd", "N m", dof, "torque commanded the cycle before, as the drives took it");
   c.tau = log->AddJoints(p + "tau", "N m", dof, "the controller's torque this cycle");
-  c.status = log->AddScalar(p + "status", "1",
-                            "the controller's Status: 0 ok, 1 bad size, 2 not finite, 3 limit, 4 link lost, 5 fault");
+  std::string codes;
+  for (int k = 0; k <= static_cast<int>(Status::kFault); ++k)
+    codes += (k ? ", " : "") + std::to_string(k) + " " + ToString(static_cast<Status>(k));
+  c.status = log->AddScalar(p + "status", "1", "the controller's Status: " + codes);
   return c;
 }
 

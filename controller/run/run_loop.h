@@ -54,6 +54,7 @@ struct FirstFault {
   int joint = -1;               ///< 0-based; -1 when the fault concerns no joint
   std::uint64_t cycle = 0;      ///< index of the faulted cycle (0 = the first)
   double t = 0.0;               ///< measurement time of that cycle [s]
+  Status clock_status = Status::kOk;  ///< what the clock returned in that cycle
   int history = 0;              ///< valid entries below, oldest first, the faulted cycle last
   std::array<double, kHistory> t_history{};
   std::array<std::array<JointVector, 2>, kHistory> q_history{};  ///< measured q of arms 0 and 1

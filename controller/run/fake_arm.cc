@@ -93,14 +93,12 @@ FakeClock::FakeClock(std::vector<FakeArm*> arms) : arms_(std::move(arms)) {
   period_ = arms_[0]->period();
   for (const FakeArm* a : arms_)
     if (a->period() != period_) throw ConfigError("fake clock: the arms' control periods differ");
-  t_ = arms_[0]->time();
 }
 
 Status FakeClock::Tick() noexcept {
   Status worst = Status::kOk;
   for (FakeArm* a : arms_)
     if (a->Step() != Status::kOk) worst = Status::kFault;
-  t_ += period_;
   return worst;
 }
 

@@ -79,12 +79,12 @@ class FakeClock final : public Clock {
   /// Throws ConfigError if the arms' periods differ or there is none.
   explicit FakeClock(std::vector<FakeArm*> arms);
   double period() const noexcept override { return period_; }
-  double now() const noexcept override { return t_; }
+  double now() const noexcept override { return arms_[0]->time(); }
   Status Tick() noexcept override;
 
  private:
   std::vector<FakeArm*> arms_;
-  double period_ = 0.0, t_ = 0.0;
+  double period_ = 0.0;
 };
 
 }  // namespace s4c

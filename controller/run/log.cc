@@ -67,22 +67,19 @@ void Log::Reserve(std::size_t rows) {
   capacity_ = rows;
   rows_ = dropped_ = 0;
   reserved_ = true;
-  full_ = false;
 }
 
 bool Log::NewRow() noexcept {
   if (rows_ >= capacity_) {
     ++dropped_;
-    full_ = true;
     return false;
   }
   ++rows_;
-  full_ = false;
   return true;
 }
 
 double* Log::CurrentRow(int channel) noexcept {
-  if (full_ || rows_ == 0 || channel < 0 || channel >= static_cast<int>(channels_.size())) return nullptr;
+  if (dropped_ > 0 || rows_ == 0 || channel < 0 || channel >= static_cast<int>(channels_.size())) return nullptr;
   return data_[channel].data() + (rows_ - 1) * channels_[channel].labels.size();
 }
 
@@ -107,13 +104,6 @@ int Log::Index(const std::string& name) const {
 Log::View Log::Values(int channel) const noexcept {
   return View(data_[channel].data(), static_cast<Eigen::Index>(rows_),
               static_cast<Eigen::Index>(channels_[channel].labels.size()));
-}
-
-JointVector Log::Row(int channel, std::size_t row) const noexcept {
-  const int n = std::min(width(channel), kMaxDof);
-  JointVector v(n);
-  for (int i = 0; i < n; ++i) v(i) = Value(channel, row, i);
-  return v;
 }
 
 void WriteCsv(const Log& log, const std::string& path) {

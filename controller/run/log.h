@@ -72,8 +72,6 @@ class Log {
   double Value(int channel, std::size_t row, int column = 0) const noexcept {
     return data_[channel][row * channels_[channel].labels.size() + column];
   }
-  /// One row of a channel as a joint vector (at most kMaxDof entries).
-  JointVector Row(int channel, std::size_t row) const noexcept;
 
  private:
   int Add(LogChannel c);
@@ -82,7 +80,7 @@ class Log {
   std::vector<LogChannel> channels_;
   std::vector<std::vector<double>> data_;  // per channel, row-major, capacity x width
   std::size_t rows_ = 0, capacity_ = 0, dropped_ = 0;
-  bool reserved_ = false, full_ = false;
+  bool reserved_ = false;
 };
 
 /// Writes the log as CSV (layout above). Throws Error naming the path if it cannot be written.

@@ -11,9 +11,9 @@ struct Registry {
   std::vector<std::pair<std::string, ArmSideFactory>> entries;
 
   Registry() {
-    for (const char* name : {"2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB"}) {
-      const Architecture a = ParseArchitecture(name);
-      entries.emplace_back(name, [a](const ArmSideContext& c) -> std::unique_ptr<Controller> {
+    for (const auto& n : NamesOf(Architecture{})) {
+      const Architecture a = n.value;
+      entries.emplace_back(n.name, [a](const ArmSideContext& c) -> std::unique_ptr<Controller> {
         ArmSideConfig config = c.config;
         config.role = c.role;
         config.architecture = a;

@@ -4,6 +4,7 @@
 
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/config.h>
+#include <s4c/scenarios/format.h>
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/controller/io/yaml_fields.h>
 #include <s4c/sim/offscreen_renderer.h>
@@ -95,11 +96,6 @@ Eigen::Isometry3d BodyPose(const mjModel* m, const mjData* d, const std::string&
   return X;
 }
 
-std::string Vec3(const Eigen::Vector3d& v) {
-  char b[96];
-  std::snprintf(b, sizeof(b), "[%.3f, %.3f, %.3f]", v.x(), v.y(), v.z());
-  return b;
-}
 
 }  // namespace
 
@@ -134,17 +130,15 @@ MappedPlan MapPlanToLeader(const DoorStudyConfig& config, sim::World& world) {
       const Eigen::VectorXd dq = Jp.transpose() * (Jp * Jp.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).ldlt().solve(e);
       for (int j = 0; j < q.size(); ++j) q(j) = std::clamp(q(j) + dq(j), lo(j) + kMargin, hi(j) - kMargin);
     }
-    const std::string at = config.file + ": operator.waypoints[" + std::to_string(i) + "] (" + w.name + ") at " + Vec3(w.position);
+    const std::string at = config.file + ": operator.waypoints[" + std::to_string(i) + "] (" + w.name + ") at [" + Nums(w.position, 3, 'f', ", ") + "]";
     if (err > 2e-3) {
-      char b[64];
-      std::snprintf(b, sizeof(b), "%.3f", err);
-      throw ConfigError(at + ": outside the follower's workspace (its tool gets no closer than " + std::string(b) +
+      throw ConfigError(at + ": outside the follower's workspace (its tool gets no closer than " + Num(err, 3, 'f') +
                         " m within its joint limits), so the leader has no pose that takes it there");
     }
     for (int j = 0; j < q.size(); ++j)
       if (q(j) < llo(j) || q(j) > lhi(j))
         throw ConfigError(at + ": outside the leader's workspace (J" + std::to_string(j + 1) + " would be at " +
-                          std::to_string(q(j)) + " rad, beyond the leader's limits)");
+                          Num(q(j), 3, 'f') + " rad, beyond the leader's limits)");
     ForwardKinematics(lm, lws, q);
     plan.leader_targets.push_back(X_wl * LinkPose(lm, lws, ltool).translation());
   }

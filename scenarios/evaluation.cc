@@ -137,9 +137,11 @@ json EvaluationMetrics(const EvaluationResult& r) {
           jm["mean"].push_back(JsonNumber(s.mean));
           jm["std"].push_back(JsonNumber(s.std));
           jm["n"].push_back(s.n);
-          jm["p_vs_4c_dc"].push_back(JsonNumber(WelchP(v, Values(trials, "4c-DC", m.field, joint))));
+          const double p_4c_dc = WelchP(v, Values(trials, "4c-DC", m.field, joint));
+          jm["p_vs_4c_dc"].push_back(JsonNumber(p_4c_dc));
           for (const auto& o : ex.controllers)
-            if (o != c) jm["p"][o].push_back(JsonNumber(WelchP(v, Values(trials, o, m.field, joint))));
+            if (o != c)
+              jm["p"][o].push_back(JsonNumber(o == "4c-DC" ? p_4c_dc : WelchP(v, Values(trials, o, m.field, joint))));
         }
       }
     }

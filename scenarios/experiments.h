@@ -109,7 +109,6 @@ struct TrialLog {
   int faults = 0;                    ///< cycles in which a side was faulted
   /// The first fault: which side, why, at which joint and cycle, and the last records before it.
   std::string fault_description;
-  long fault_cycle = -1;
   void WriteCsv(const std::string& path) const { s4c::WriteCsv(log, path); }
 };
 

@@ -72,9 +72,10 @@ class TrialHooks final : public LoopHooks {
                   log.Index("tau_h_hat"), log.Index("tau_e_hat"), log.Index("tau_h_true"), log.Index("tau_e_true"),
                   log.Index("scale")} {
     // Operator torque phases differ per trial.
-    phase_.resize(4);
-    for (int j = 0; j < 4; ++j) phase_(j) = 0.7 * trial + 1.3 * j;
-    human_.setZero(4);
+    const int n = lm_.dof();
+    phase_.resize(n);
+    for (int j = 0; j < n; ++j) phase_(j) = 0.7 * trial + 1.3 * j;
+    human_.setZero(n);
   }
 
   void BeforeCycle(const RunLoop&) override {
@@ -84,7 +85,7 @@ class TrialHooks final : public LoopHooks {
     if (contact_) {
       world_.SetPayloadFraction(weight_body_, loaded_);
     } else {
-      for (int j = 0; j < 4; ++j)
+      for (int j = 0; j < human_.size(); ++j)
         human_(j) = config_.amplitudes[magnitude_](j) * std::sin(2 * M_PI * config_.frequencies(j) * t_ + phase_(j));
       leader_.SetExternalJointTorque(human_);
     }
@@ -153,15 +154,12 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
   Bilateral system(world, MakeBilateralConfig(config, controller));
   const std::size_t cycles = static_cast<std::size_t>(std::lround(config.duration / world.control_period()));
   TrialLog out;
-  out.log = MakeTrialLog(4, cycles);
+  out.log = MakeTrialLog(world.arm("leader").dof(), cycles);
   TrialHooks hooks(config, magnitude, trial, world, system, out.log);
   system.loop().Run(cycles, &hooks);
   const RunLoop& loop = system.loop();
   out.faults = static_cast<int>(loop.faulted_cycles());
-  if (loop.first_fault().happened) {
-    out.fault_cycle = static_cast<long>(loop.first_fault().cycle);
-    out.fault_description = loop.DescribeFirstFault();
-  }
+  out.fault_description = loop.DescribeFirstFault();
   if (!end_png.empty()) {
     sim::OffscreenRenderer renderer(world.model(), 640, 480);
     sim::WritePng(end_png, renderer.Render(world.data(), config.camera));

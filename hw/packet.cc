@@ -115,9 +115,10 @@ PacketVerdict PacketDecoder::Decode(const std::uint8_t* p, std::size_t size, Mes
       if (off == 32) continue;  // the echoed sequence is an integer
       if (!std::isfinite(GetF(p + off))) return PacketVerdict::kNotFinite;
     }
-    if (GetU(p + 16, 8) <= newest_) return PacketVerdict::kOldSequence;
+    if (GetU(p + 16, 8) <= newest_ && !restart_allowed_) return PacketVerdict::kOldSequence;
     return PacketVerdict::kAccepted;
   }();
+  if (verdict == PacketVerdict::kAccepted && GetU(p + 16, 8) <= newest_) ++restarts_;
   ++counts_[static_cast<int>(verdict)];
   if (verdict != PacketVerdict::kAccepted) return verdict;
   newest_ = GetU(p + 16, 8);
@@ -135,6 +136,10 @@ PacketVerdict PacketDecoder::Decode(const std::uint8_t* p, std::size_t size, Mes
   h->echo_sequence = GetU(p + 32, 8);
   h->echo_time = GetF(p + 40);
   h->echo_hold = GetF(p + 48);
+  m->status = h->status;
+  m->echo_sequence = h->echo_sequence;
+  m->echo_t = h->echo_time;
+  m->echo_hold = h->echo_hold;
   return PacketVerdict::kAccepted;
 }
 

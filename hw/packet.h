@@ -91,8 +91,9 @@ class PacketDecoder {
  public:
   PacketDecoder(PacketRole peer_role, int joints) noexcept;
 
-  /// Decodes `size` bytes. On kAccepted fills `m` (vectors of the expected joint count) and
-  /// `header`; otherwise leaves them as they were. Real-time safe.
+  /// Decodes `size` bytes. On kAccepted fills `m` (vectors of the expected joint count; its
+  /// status and echo from the header) and `header`; otherwise leaves them as they were.
+  /// Real-time safe.
   PacketVerdict Decode(const std::uint8_t* data, std::size_t size, Message* m, PacketHeader* header) noexcept;
 
   std::uint64_t count(PacketVerdict v) const noexcept { return counts_[static_cast<int>(v)]; }
@@ -101,11 +102,17 @@ class PacketDecoder {
   std::uint64_t newest_sequence() const noexcept { return newest_; }
   /// Forgets the sequence history (a peer that restarted counts from 1 again).
   void ResetSequence() noexcept { newest_ = 0; }
+  /// While allowed, a well-formed packet at or below the newest sequence is taken as the first
+  /// of a restarted peer (counted by restarts()) instead of refused as old. The UDP link allows
+  /// it only after the peer has been silent for longer than a reordered packet can be late.
+  void set_restart_allowed(bool allowed) noexcept { restart_allowed_ = allowed; }
+  std::uint64_t restarts() const noexcept { return restarts_; }
 
  private:
   PacketRole peer_role_;
   int joints_;
-  std::uint64_t newest_ = 0;
+  std::uint64_t newest_ = 0, restarts_ = 0;
+  bool restart_allowed_ = false;
   std::array<std::uint64_t, static_cast<int>(PacketVerdict::kCount)> counts_{};
 };
 

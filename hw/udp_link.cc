@@ -42,7 +42,7 @@ double MonotonicSeconds() noexcept {
 }
 
 UdpLink::UdpLink(const UdpLinkConfig& c)
-    : role_(c.role), joints_(c.joints),
+    : role_(c.role), joints_(c.joints), restart_silence_(c.restart_silence),
       decoder_(c.role == PacketRole::kLeader ? PacketRole::kFollower : PacketRole::kLeader, c.joints) {
   if (c.joints < 1 || c.joints > kPacketJoints)
     throw ConfigError("udp link: joints: expected 1.." + std::to_string(kPacketJoints) + ", found " + std::to_string(c.joints));
@@ -99,7 +99,7 @@ void UdpLink::SendWithStatus(const Message& m, Status status) noexcept {
 }
 
 void UdpLink::Send(int from, const Message& m, std::uint64_t) noexcept {
-  if (from == side()) SendWithStatus(m, Status::kOk);
+  if (from == side()) SendWithStatus(m, m.status);
 }
 
 bool UdpLink::Receive(int to, std::uint64_t, Message* out) noexcept {
@@ -109,8 +109,12 @@ bool UdpLink::Receive(int to, std::uint64_t, Message* out) noexcept {
     if (n < 0) break;  // EAGAIN: drained (or an error: nothing to take)
     Message m = newest_;
     PacketHeader h;
+    const double arrived = MonotonicSeconds();
+    decoder_.set_restart_allowed(accepted_any_ && arrived - accepted_at_ > restart_silence_);
     if (decoder_.Decode(in_.data(), static_cast<std::size_t>(n), &m, &h) != PacketVerdict::kAccepted) continue;
-    const double now = MonotonicSeconds();
+    const double now = arrived;
+    accepted_any_ = true;
+    accepted_at_ = now;
     newest_ = m;
     fresh_ = true;
     peer_status_ = h.status;

@@ -6,7 +6,15 @@
 //
 // Each outgoing packet echoes the newest packet accepted from the peer and how long it was held,
 // so the side measures the round trip on its own monotonic clock: the time since it sent the
-// echoed sequence, minus the peer's hold.
+// echoed sequence, minus the peer's hold. The echo reaches the arm side in the Message (its
+// echo_t is the arm side's own time of the echoed message), which measures the round trip the
+// link policy judges (controller/teleop/link_life.h); the link's own figure is the transport's.
+// The Message's status travels in the packet's status byte.
+//
+// A peer that restarts numbers its packets from 1 again: after `restart_silence` without an
+// accepted packet, a well-formed packet with a lower sequence is taken as the restarted peer's
+// first (counted by decoder().restarts()); before that it is refused as old, as a late
+// duplicate is.
 //
 // Real-time safe after construction: the socket is non-blocking, Send and Receive allocate
 // nothing and throw nothing; a failed send is counted, not raised.
@@ -25,6 +33,7 @@ struct UdpLinkConfig {
   int joints = 4;
   std::string local = "0.0.0.0:0";        ///< address:port to bind; port 0 picks a free one
   std::string peer;                       ///< address:port of the other side (SetPeer may set it later)
+  double restart_silence = 0.2;           ///< [s] of silence after which a lower sequence is a restart
 };
 
 class UdpLink final : public Link {
@@ -41,9 +50,10 @@ class UdpLink final : public Link {
   /// The port the socket is bound to.
   int local_port() const noexcept { return local_port_; }
 
-  /// Sends this side's message (`from` must be this side: 0 leader, 1 follower; otherwise
-  /// nothing is sent). `status` goes with it. Real-time safe.
+  /// Sends this side's message with `status` in place of m.status. Real-time safe.
   void SendWithStatus(const Message& m, Status status) noexcept;
+  /// Sends this side's message (`from` must be this side: 0 leader, 1 follower; otherwise
+  /// nothing is sent), its status with it. Real-time safe.
   void Send(int from, const Message& m, std::uint64_t now) noexcept override;
   /// Drains the socket; the newest accepted packet since the last call, if any, into `out`.
   bool Receive(int to, std::uint64_t now, Message* out) noexcept override;
@@ -61,6 +71,7 @@ class UdpLink final : public Link {
 
   PacketRole role_;
   int joints_;
+  double restart_silence_;
   int fd_ = -1;
   int local_port_ = 0;
   bool has_peer_ = false;
@@ -76,6 +87,8 @@ class UdpLink final : public Link {
   std::uint64_t echo_sequence_ = 0;
   double echo_time_ = 0.0, echo_received_at_ = 0.0, round_trip_ = -1.0;
   Status peer_status_ = Status::kOk;
+  double accepted_at_ = 0.0;
+  bool accepted_any_ = false;
   Message newest_;
   bool fresh_ = false;
 };

@@ -44,8 +44,7 @@ void ArmSideConfig::Validate(int dof) const {
     throw FieldError(&force_gain, "controller: force_gain", "expected Cf in 0..1, found " + FormatNumber(force_gain));
   if (!(assist_gain >= 0) || assist_gain > 1)
     throw FieldError(&assist_gain, "controller: assist_gain", "expected K in 0..1, found " + FormatNumber(assist_gain));
-  if (!(link_timeout > 0) || !std::isfinite(link_timeout))
-    throw FieldError(&link_timeout, "controller: link_timeout", "expected > 0 s, found " + FormatNumber(link_timeout));
+  link_policy.Validate(dof, "controller: link_policy: ");
   estimator.Validate();
 }
 
@@ -58,9 +57,11 @@ ArmSide::ArmSide(const RobotModel& model, const DynamicParameters& params, const
       ws_(model),
       estimator_(model, params, config.estimator, period),
       pid_(config.gains, period),
-      supervisor_(config.supervisor, model.dof()) {
+      supervisor_(config.supervisor, model.dof()),
+      life_(config.link_policy, model.dof()) {
   const int n = model.dof();
-  for (JointVector* v : {&hold_q_, &base_, &u_, &tau_h_, &tau_e_, &zero_, &scaled_, &gravity_, &last_tau_})
+  for (JointVector* v : {&target_, &base_, &u_, &tau_h_, &tau_e_, &zero_, &scaled_, &gravity_, &own_gravity_,
+                         &last_tau_, &last_q_, &last_dq_})
     v->setZero(n);
   other_.q.setZero(n);
   other_.dq.setZero(n);
@@ -72,8 +73,14 @@ void ArmSide::Reset(const ArmState& s) noexcept {
   estimator_.Reset(s.q, s.dq);
   pid_.Reset();
   supervisor_.Reset();
-  heard_ = linked_ = false;
-  hold_q_ = s.q;
+  heard_ = false;
+  peer_status_ = Status::kOk;
+  round_trip_ = -1.0;
+  echo_sequence_ = 0;
+  echo_t_ = echo_taken_at_ = 0.0;
+  life_.Reset(s.t, s.q);
+  last_q_ = s.q;
+  last_dq_ = s.dq;
   sequence_ = 0;
   last_tau_.setZero(model_.dof());
 }
@@ -90,24 +97,43 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
       status = Status::kFault;
     }
   }
-  // The other side: take a fresh, complete, finite message; unlink after the timeout.
+  if (status == Status::kOk) {
+    last_q_ = own.q;  // finite: CheckState passed
+    last_dq_ = own.dq;
+  }
+  // The other side: take a fresh, complete, finite message.
+  bool taken = false;
   if (other && other->q.size() == n && other->dq.size() == n && other->ddq.size() == n &&
       other->tau_ext.size() == n && other->q.allFinite() && other->dq.allFinite() && other->ddq.allFinite() &&
       other->tau_ext.allFinite()) {
     other_ = *other;
-    heard_ = true;
-    last_heard_ = own.t;
+    heard_ = taken = true;
+    peer_status_ = other->status;
+    echo_sequence_ = other->sequence;
+    echo_t_ = other->t;
+    echo_taken_at_ = own.t;
+    if (other->echo_sequence > 0) {
+      const double rtt = own.t - other->echo_t - other->echo_hold;
+      if (std::isfinite(rtt) && rtt >= 0) round_trip_ = rtt;
+    }
   }
-  const bool was_linked = linked_;
-  linked_ = heard_ && own.t - last_heard_ <= config_.link_timeout + 1e-9;
-  if (was_linked && !linked_) hold_q_ = own.q;
-  if (!heard_) hold_q_ = own.q;
+  PeerView view;
+  view.received = taken;
+  view.heard_ever = heard_;
+  view.status = peer_status_;
+  view.delay = round_trip_ >= 0 ? 0.5 * round_trip_ : -1.0;
+  if (heard_) view.pose_gap = (other_.q - last_q_).cwiseAbs().maxCoeff();
+  life_.Update(own.t, last_q_, view);
+  // The coupling: 1 while linked (the law exactly), 0 while holding or moving to the sync pose,
+  // in between while ramping in or out.
+  const double c = life_.coupling();
+  const bool coupled = c > 0;
 
   if (status == Status::kOk) {
     const Architecture a = config_.architecture;
     const bool leader = config_.role == Role::kLeader;
     const JointVector& own_ext = estimator_.tau_ext();
-    if (linked_) {
+    if (coupled) {
       tau_h_ = leader ? JointVector(-own_ext) : JointVector(-other_.tau_ext);
       tau_e_ = leader ? other_.tau_ext : own_ext;
     } else {
@@ -117,7 +143,7 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
     Status s;
     const bool at_other = config_.feedforward_at == FeedForwardAt::kOtherArm;
     const bool arm_gravity = config_.gravity == GravityFrom::kArmModel;
-    const bool dc = linked_ && DynamicsCompensated(a);
+    const bool dc = coupled && DynamicsCompensated(a);
     const JointVector& q_x = at_other ? other_.q : own.q;  // where ff is evaluated
     if (dc && !at_other) {
       base_ = estimator_.model_torque();  // ff at the own state is the estimator's model torque
@@ -141,19 +167,32 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
       if (s == Status::kOk) s = GravityTorque(model_, ws_, own.q, &gravity_);
       base_ += gravity_;
     }
-    const Status p = pid_.Step(linked_ ? other_.q : hold_q_, own.q, &u_);
+    if (s == Status::kOk && coupled && c < 1) {
+      // Ramping: blend from the hold's gravity compensation to the law's.
+      s = arm_gravity ? GravityTorque(model_, ws_, own.q, &own_gravity_)
+                      : InverseDynamics(model_, params_, ws_, own.q, zero_, zero_, &own_gravity_);
+      base_ = own_gravity_ + c * (base_ - own_gravity_);
+    }
+    if (!coupled)
+      target_ = life_.target();
+    else if (c < 1)
+      target_ = (1.0 - c) * life_.target() + c * other_.q;
+    const Status p = pid_.Step(coupled && c >= 1 ? other_.q : target_, own.q, &u_);
     if (s != Status::kOk || (p != Status::kOk && p != Status::kLimit)) {
       supervisor_.Trip(Fault::kNonFiniteOutput);
       status = Status::kFault;
     } else {
       *tau = base_ + u_;
-      if (linked_) {
-        if (FourChannel(a)) *tau += leader ? JointVector(-config_.force_gain * tau_e_) : JointVector(config_.force_gain * tau_h_);
-        if (leader && a == Architecture::k2cGCFF) *tau += config_.assist_gain * tau_h_;
-        if (leader && a == Architecture::k2cGCLFB) *tau += config_.assist_gain * (tau_h_ - tau_e_);
+      if (coupled) {
+        // c * x is x exactly at c = 1: linked, the law is unchanged by the coupling.
+        if (FourChannel(a)) *tau += c * (leader ? JointVector(-config_.force_gain * tau_e_) : JointVector(config_.force_gain * tau_h_));
+        if (leader && a == Architecture::k2cGCFF) *tau += c * (config_.assist_gain * tau_h_);
+        if (leader && a == Architecture::k2cGCLFB) *tau += c * (config_.assist_gain * (tau_h_ - tau_e_));
       }
-      const Status c = supervisor_.CheckTorque(tau);
-      status = c == Status::kFault ? Status::kFault : (!linked_ ? Status::kLinkLost : (c == Status::kLimit || p == Status::kLimit ? Status::kLimit : Status::kOk));
+      const Status t = supervisor_.CheckTorque(tau);
+      status = t == Status::kFault ? Status::kFault
+                                   : (!life_.linked() ? Status::kLinkLost
+                                                      : (t == Status::kLimit || p == Status::kLimit ? Status::kLimit : Status::kOk));
     }
   }
   if (status == Status::kFault) tau->setZero(n);
@@ -161,8 +200,15 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
 
   out->sequence = ++sequence_;
   out->t = own.t;
-  out->q = own.q;
-  out->dq = own.dq;
+  out->status = status;
+  out->echo_sequence = echo_sequence_;
+  out->echo_t = echo_t_;
+  out->echo_hold = echo_sequence_ ? own.t - echo_taken_at_ : 0.0;
+  // A faulted side's measurement may be what faulted (NaN): it sends its last finite one, so
+  // the fault itself reaches the other side (a packet with NaN would be refused).
+  const bool measured = own.q.size() == n && own.dq.size() == n && own.q.allFinite() && own.dq.allFinite();
+  out->q = measured ? own.q : last_q_;
+  out->dq = measured ? own.dq : last_dq_;
   // A faulted side's estimator has stopped: it sends no acceleration and no force, so the other
   // side does not keep applying a stale one.
   out->ddq = estimator_.ddq();

@@ -19,8 +19,13 @@
 //
 // x_f = (q_f, dq_f, ddq_f): eq. 26 evaluates each arm's model at the *other* arm's state (the
 // default); FeedForwardAt::kOwnArm evaluates it at the arm's own state, as the paper's group's code.
-// A side that has heard nothing for `link_timeout` unlinks and holds its position with
-// gravity compensation plus the PID, as the paper's system.
+// When a side couples to the other and lets go is the link's life (link_life.h, the
+// `link_policy:` block): unlinked, a side holds its position (or moves to the sync pose) with
+// gravity compensation plus the PID, as the paper's system; the coupling s ramps the law in and
+// out: the PID's target is (1 - s) q_hold + s q_other and every other term is scaled by s.
+// A side whose peer reports a fault, has been silent for the policy's timeout, or whose
+// round trip exceeds the policy's limit holds. A faulted side sends its last finite q, dq,
+// zero ddq and tau_ext, and status kFault.
 //
 // `implementation` switches together what the paper's group's code does differently from the
 // paper's text (their repository's controllers, as their logs show them):
@@ -43,6 +48,7 @@
 #include <s4c/controller/run/controller.h>
 #include <s4c/controller/teleop/joint_pid.h>
 #include <s4c/controller/teleop/link.h>
+#include <s4c/controller/teleop/link_life.h>
 #include <s4c/controller/teleop/supervisor.h>
 #include <s4c/controller/serialize.h>
 
@@ -107,7 +113,7 @@ struct ArmSideConfig {
   EstimateFrom estimate_from = EstimateFrom::kReportedTorque;
   GravityFrom gravity = GravityFrom::kIdentified;
   EstimatorConfig estimator;
-  double link_timeout = 0.020;  ///< [s]
+  LinkPolicy link_policy;       ///< when to couple and let go (link_life.h)
   /// The safety limits; the bilateral system fills them from the arm's model when empty.
   /// SafetySupervisor validates them.
   SupervisorConfig supervisor;
@@ -128,7 +134,7 @@ struct ArmSideConfig {
     a->Visit("estimate_from", &estimate_from);    // reported or last_output
     a->Visit("gravity", &gravity);                // identified or arm_model
     a->Visit("estimator", &estimator);            // external-torque estimator
-    a->Visit("link_timeout", &link_timeout);      // [s] without a message before unlinking
+    a->Visit("link_policy", &link_policy);        // timeout, max_delay, ramps, sync pose (link_life.h)
   }
   /// Sets `implementation` and every setting it switches (the table above) to its choices.
   void ApplyImplementation(Implementation i);
@@ -164,7 +170,13 @@ class ArmSide final : public Controller {
   const JointVector& tau_e_hat() const noexcept { return tau_e_; }
   /// The estimator's model torque Y_b(q, dq, alpha ddq_hat) pi_b of this cycle [N m].
   const JointVector& model_torque() const noexcept { return estimator_.model_torque(); }
-  bool linked() const noexcept { return linked_; }
+  /// Whether the law is on (ramping or linked; link_life.h).
+  bool linked() const noexcept { return life_.linked(); }
+  const LinkLife& link_life() const noexcept { return life_; }
+  /// Asks to link (relink: request). Real-time safe.
+  void RequestLink() noexcept { life_.RequestLink(); }
+  /// The last round trip measured from the peer's echo [s]; negative before the first.
+  double round_trip() const noexcept { return round_trip_; }
   const SafetySupervisor& supervisor() const noexcept { return supervisor_; }
 
  private:
@@ -176,11 +188,16 @@ class ArmSide final : public Controller {
   ExternalTorqueEstimator estimator_;
   JointPid pid_;
   SafetySupervisor supervisor_;
+  LinkLife life_;
   Message other_;
-  bool heard_ = false, linked_ = false;
-  double last_heard_ = 0.0;
+  bool heard_ = false;
+  Status peer_status_ = Status::kOk;
+  double round_trip_ = -1.0;
+  // The echo this side sends: the newest message taken from the peer and when.
+  std::uint64_t echo_sequence_ = 0;
+  double echo_t_ = 0.0, echo_taken_at_ = 0.0;
   std::uint64_t sequence_ = 0;
-  JointVector hold_q_, base_, u_, tau_h_, tau_e_, zero_, scaled_, gravity_, last_tau_;
+  JointVector target_, base_, u_, tau_h_, tau_e_, zero_, scaled_, gravity_, own_gravity_, last_tau_, last_q_, last_dq_;
 };
 
 }  // namespace s4c

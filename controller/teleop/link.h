@@ -17,6 +17,17 @@ namespace s4c {
 struct Message {
   std::uint64_t sequence = 0;  ///< increases by one per cycle of the sender
   double t = 0.0;              ///< sender's measurement time [s]
+  /// The sender's Status this cycle: kFault makes the receiver hold (the sender has latched a
+  /// fault and its q and dq are its last finite measurement), kLinkLost says the sender is not
+  /// linked (holding, moving to the sync pose or waiting to link).
+  Status status = Status::kOk;
+  /// The echo, from which the receiver measures the round trip on its own clock without a
+  /// shared time base: the newest message the sender has taken from the receiver (its
+  /// sequence and its time t, the receiver's clock) and how long the sender held it before
+  /// this send (the sender's clock). Round trip = receiver's now - echo_t - echo_hold.
+  std::uint64_t echo_sequence = 0;  ///< 0: nothing taken from the receiver yet
+  double echo_t = 0.0;              ///< [s]
+  double echo_hold = 0.0;           ///< [s]
   JointVector q, dq;           ///< measured [rad, rad/s]
   JointVector ddq;             ///< acceleration estimate [rad/s^2]
   JointVector tau_ext;         ///< the sender's external-torque estimate (raw sign convention of

@@ -232,7 +232,7 @@ TEST(Archive, ValidateNamesWhereTheBadValueWasWritten) {
 TEST(Archive, KeyListerListsEveryDeclaredKey) {
   const std::vector<std::string> keys = DeclaredKeys(Sides{});
   for (const char* k : {"controller", "controller.force_gain", "controller.gains.kp", "controller.estimator.acceleration.low_pass",
-                        "controller.leader", "controller.leader.link_timeout", "controller.follower.estimator.kind"})
+                        "controller.leader", "controller.leader.link_policy.timeout", "controller.follower.estimator.kind"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
   const std::vector<std::string> e = DeclaredKeys(Everything{});
   EXPECT_NE(std::find(e.begin(), e.end(), "link.seed"), e.end());

@@ -1,5 +1,6 @@
 #include <s4c/controller/teleop/arm_side.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace s4c {
@@ -122,6 +123,10 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
   view.heard_ever = heard_;
   view.status = peer_status_;
   view.delay = round_trip_ >= 0 ? 0.5 * round_trip_ : -1.0;
+  // How long ago the peer last took a message of this side: its hold, the travel of the message
+  // that says so (half the round trip, once measured), and how long this side has had it.
+  if (heard_ && other_.echo_sequence > 0)
+    view.echo_age = other_.echo_hold + std::max(view.delay, 0.0) + (own.t - echo_taken_at_);
   if (heard_) view.pose_gap = (other_.q - last_q_).cwiseAbs().maxCoeff();
   life_.Update(own.t, last_q_, view);
   // The coupling: 1 while linked (the law exactly), 0 while holding or moving to the sync pose,

@@ -76,7 +76,6 @@ void LinkLife::Reset(double t, const JointVector& q) noexcept {
   requested_ = healthy_ = hearing_ = false;
   last_heard_ = -1e300;
   healthy_since_ = t;
-  peer_unlinked_since_ = -1.0;
   transitions_ = 0;
   last_transition_ = t;
   reset_pose_ = q;
@@ -89,26 +88,19 @@ void LinkLife::Update(double t, const JointVector& q, const PeerView& peer) noex
   if (peer.received) last_heard_ = t;
   hearing_ = peer.heard_ever && t - last_heard_ <= policy_.timeout + kEps;
   const bool delay_ok = peer.delay < 0 ? policy_.steady_time == 0 : peer.delay <= policy_.max_delay + kEps;
-  const bool healthy = hearing_ && peer.status != Status::kFault && delay_ok;
+  const bool heard_back = peer.echo_age < 0 ? policy_.steady_time == 0 : peer.echo_age <= policy_.timeout + kEps;
+  const bool healthy = hearing_ && heard_back && peer.status != Status::kFault && delay_ok;
   if (healthy && !healthy_) healthy_since_ = t;
   healthy_ = healthy;
   const bool steady = healthy_ && t - healthy_since_ >= policy_.steady_time - kEps;
   const bool peer_unlinked = hearing_ && peer.status == Status::kLinkLost;
-  if (!peer_unlinked)
-    peer_unlinked_since_ = -1.0;
-  else if (peer_unlinked_since_ < 0)
-    peer_unlinked_since_ = t;
   const bool close = peer.pose_gap <= policy_.pose_tolerance;
   const bool may_link = steady && close && (policy_.relink == Relink::kAuto || requested_);
 
   // Losses first: a linked side lets go as soon as the peer is unhealthy.
-  if (linked()) {
-    const bool peer_left = state_ == LinkState::kLinked && peer_unlinked_since_ >= 0 &&
-                           t - peer_unlinked_since_ > policy_.timeout + kEps;
-    if (!healthy_ || peer_left) {
-      Enter(LinkState::kHold, t);
-      target_ = q;
-    }
+  if (linked() && !healthy_) {
+    Enter(LinkState::kHold, t);
+    target_ = q;
   }
   switch (state_) {
     case LinkState::kSync: {

@@ -11,18 +11,18 @@
 //   kHold    the link was lost: gravity plus PID at the own pose where it was lost, the
 //            coupling falling smoothly to 0 over ramp_out (on the last message heard).
 //
-// The peer is *healthy* while it is heard (no gap above `timeout`), does not report a fault,
-// and its one-way delay (half the measured round trip) is within `max_delay`. A round trip is
-// measured once the peer echoes one of this side's messages; until then the delay is unknown,
-// which counts as healthy only for a policy without a steady time (the lockstep trials, which
-// start linked as the paper's trials do).
+// The peer is *healthy* while it is heard (no gap above `timeout`), hears this side (its echo
+// is no older than `timeout`: a link lost in one direction is lost for both sides), does not
+// report a fault, and its one-way delay (half the measured round trip) is within `max_delay`.
+// A round trip is measured once the peer echoes one of this side's messages; until then the
+// delay is unknown, which counts as healthy only for a policy without a steady time (the
+// lockstep trials, which start linked as the paper's trials do).
 //
 // Link condition (kReady, or kHold with relink: auto): healthy without a break for
 // `steady_time`, every joint within `pose_tolerance` of the peer's last pose, and, for relink:
 // request, a pending request. From kHold with the peer also unlinked and the poses apart,
 // relink: auto sends both sides to the sync pose (each side decides alone from the same facts),
-// where they meet and link. Unlinking: the peer unhealthy, or (in kLinked) reporting itself
-// unlinked for longer than `timeout`, as a side whose own reception failed does.
+// where they meet and link. Unlinking: the peer unhealthy.
 //
 // Every transition is continuous in the PID's target and in the coupling, so no transition
 // steps the torque by more than the gains times one cycle's motion (tests/teleop measure it).
@@ -97,6 +97,7 @@ struct PeerView {
   bool heard_ever = false;        ///< any message was ever taken
   Status status = Status::kOk;    ///< the newest message's sender status
   double delay = -1.0;            ///< one-way delay estimate [s]; negative: not measured yet
+  double echo_age = -1.0;         ///< how long ago the peer last took a message of this side [s]; negative: never
   double pose_gap = std::numeric_limits<double>::infinity();  ///< max_j |q_peer - q_own| [rad]
 };
 
@@ -135,7 +136,7 @@ class LinkLife {
   LinkState state_ = LinkState::kSync;
   double s_ = 0.0, s_from_ = 0.0, t_state_ = 0.0;
   bool requested_ = false, healthy_ = false, hearing_ = false;
-  double last_heard_ = -1e300, healthy_since_ = 0.0, peer_unlinked_since_ = -1.0;
+  double last_heard_ = -1e300, healthy_since_ = 0.0;
   JointVector target_, sync_from_, sync_to_, reset_pose_;
   double sync_duration_ = 0.0;
   std::uint64_t transitions_ = 0;

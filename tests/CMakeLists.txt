@@ -27,11 +27,16 @@ foreach(source ${S4C_CORE_TEST_SOURCES})
   list(APPEND S4C_CORE_TESTS $<TARGET_FILE:${name}>)
 endforeach()
 # The hardware side's tests link s4c::hw too, which is as free of MuJoCo as s4c::core.
-foreach(name packet_core_test udp_link_core_test impairment_core_test relay_core_test)
+foreach(name packet_core_test udp_link_core_test impairment_core_test relay_core_test relay_program_core_test)
   if(TARGET ${name})
     target_link_libraries(${name} PRIVATE s4c::hw)
   endif()
 endforeach()
+# The relay program's test runs the program it tests.
+if(TARGET relay_program_core_test)
+  target_compile_definitions(relay_program_core_test PRIVATE S4C_RELAY_BINARY="$<TARGET_FILE:s4c-relay>")
+  add_dependencies(relay_program_core_test s4c-relay)
+endif()
 if(S4C_CORE_TESTS)
   add_test(NAME Package.CoreTestsLinkOnlyTheRealTimeLibraries
            COMMAND ${CMAKE_COMMAND} "-DREADELF=${CMAKE_READELF}" "-DPROGRAMS=${S4C_CORE_TESTS}"

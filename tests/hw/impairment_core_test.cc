@@ -86,6 +86,7 @@ TEST(Impairment, EveryRateDelayAndCopyIsWhatItSays) {
   ExpectBinomial(n.reordered, kept, c.reorder, "reordered");
   ExpectBinomial(n.duplicated, kept, c.duplicate, "duplicated");
   EXPECT_EQ(n.forwarded, kept + n.duplicated);
+  EXPECT_EQ(n.received, n.lost + n.forwarded + n.overflow + imp.queued() - n.duplicated);
   ASSERT_EQ(out.size(), n.forwarded);
 
   // Each copy: its delay within bounds, its damage exactly the bits drawn, a duplicate right
@@ -196,6 +197,7 @@ TEST(Impairment, AFullQueueDropsAndCountsTheOverflow) {
   for (int k = 0; k < Impairment::kCapacity + 10; ++k) imp.Offer(&byte, 1, 0.0);
   EXPECT_EQ(imp.queued(), Impairment::kCapacity);
   EXPECT_EQ(imp.counters().overflow, 10u);
+  EXPECT_EQ(imp.counters().received, imp.counters().overflow + static_cast<std::uint64_t>(imp.queued()));
   EXPECT_EQ(imp.NextDue(), 1.0);
   Datagram d;
   EXPECT_FALSE(imp.Pop(0.999, &d));

@@ -1,7 +1,7 @@
 # The hardware side. s4c::hw is what a program on the robot's computer links besides s4c::core:
 # the UDP link and its packet (Eigen and POSIX sockets: no MuJoCo, no OSMesa). The libbarrett backend is optional:
 # libbarrett is not a Debian package, so it is built only where it is installed
-# (-DS4C_WITH_LIBBARRETT=ON).
+# (-DS4C_WITH_LIBBARRETT=ON; docs/libbarrett.md).
 add_library(s4c_hw
   packet.cc
   udp_link.cc
@@ -10,6 +10,46 @@ add_library(s4c::hw ALIAS s4c_hw)
 target_link_libraries(s4c_hw PUBLIC s4c::core PRIVATE $<BUILD_INTERFACE:s4c_warnings>)
 
 if(S4C_WITH_LIBBARRETT)
-  find_package(Barrett REQUIRED)
-  message(FATAL_ERROR "S4C_WITH_LIBBARRETT: the libbarrett backend is not written yet")
+  # libbarrett installs a variables-only package (share/barrett/barrett-config.cmake):
+  # scripts/build_libbarrett TARBALL PREFIX builds one into PREFIX.
+  find_package(Barrett CONFIG)
+  if(NOT Barrett_FOUND)
+    message(FATAL_ERROR "S4C_WITH_LIBBARRETT: libbarrett not found. Build it with "
+            "`scripts/build_libbarrett <libbarrett-3.0.1.tar.xz> <prefix>` and pass "
+            "-DCMAKE_PREFIX_PATH=<prefix> (or -DBarrett_DIR=<prefix>/share/barrett)")
+  endif()
+  find_library(S4C_BARRETT_LIBRARY barrett HINTS ${BARRETT_LIBRARY_DIRS} NO_DEFAULT_PATH)
+  if(NOT S4C_BARRETT_LIBRARY)
+    message(FATAL_ERROR "S4C_WITH_LIBBARRETT: ${Barrett_DIR}/barrett-config.cmake names "
+            "BARRETT_LIBRARY_DIRS='${BARRETT_LIBRARY_DIRS}', which hold no libbarrett.so")
+  endif()
+  set(s4c_barrett_deps ${BARRETT_LIBRARIES})
+  list(REMOVE_ITEM s4c_barrett_deps barrett)
+  # The package lists /usr/include too; as -isystem it would break libstdc++'s #include_next.
+  set(s4c_barrett_includes ${BARRETT_INCLUDE_DIRS})
+  list(REMOVE_ITEM s4c_barrett_includes /usr/include)
+  add_library(s4c_libbarrett INTERFACE)
+  # Its prefix's include/ comes first: it holds the libconfig.h++ with getCSetting() that
+  # libbarrett's headers need (see scripts/build_libbarrett).
+  target_include_directories(s4c_libbarrett SYSTEM INTERFACE ${s4c_barrett_includes})
+  target_compile_definitions(s4c_libbarrett INTERFACE ${BARRETT_DEFINITIONS})
+  target_link_libraries(s4c_libbarrett INTERFACE ${S4C_BARRETT_LIBRARY} ${s4c_barrett_deps})
+
+  # libbarrett's headers need C++14 (dynamic exception specifications), s4c's C++17: only the
+  # files that include libbarrett are C++14, and they include no s4c header but the
+  # C++14-clean hw/barrett/wam_cycle.h and wam_session.h.
+  add_library(s4c_barrett14 OBJECT barrett/wam_session.cc)
+  set_target_properties(s4c_barrett14 PROPERTIES CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_include_directories(s4c_barrett14 PUBLIC $<BUILD_INTERFACE:${S4C_BUILD_INCLUDE_DIR}>)
+  target_link_libraries(s4c_barrett14 PUBLIC s4c_libbarrett PRIVATE s4c_warnings)
+
+  # s4c::barrett: the backend (ArmBackend, Clock, RunOnWam) on top of it. Not exported: a GPLv3
+  # combined work once linked, so it stays a build-tree option.
+  add_library(s4c_barrett STATIC
+    barrett/wam_backend.cc
+    barrett/run_on_wam.cc
+    $<TARGET_OBJECTS:s4c_barrett14>
+  )
+  add_library(s4c::barrett ALIAS s4c_barrett)
+  target_link_libraries(s4c_barrett PUBLIC s4c::core s4c_libbarrett PRIVATE s4c_warnings)
 endif()

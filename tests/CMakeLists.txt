@@ -16,6 +16,9 @@ target_link_libraries(s4c_test_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdom_
 file(GLOB_RECURSE S4C_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 file(GLOB_RECURSE S4C_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_core_test.cc)
 list(REMOVE_ITEM S4C_TEST_SOURCES ${S4C_CORE_TEST_SOURCES})
+# The libbarrett backend's tests build in their own folder, only with S4C_WITH_LIBBARRETT.
+list(FILTER S4C_TEST_SOURCES EXCLUDE REGEX "/hw/barrett/")
+list(FILTER S4C_CORE_TEST_SOURCES EXCLUDE REGEX "/hw/barrett/")
 set(S4C_CORE_TESTS "")
 foreach(source ${S4C_CORE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -67,4 +70,8 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE}
                    -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/urdf_provenance
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_urdf_provenance.cmake)
+endif()
+
+if(S4C_WITH_LIBBARRETT)
+  add_subdirectory(hw/barrett)
 endif()

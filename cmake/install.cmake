@@ -26,9 +26,10 @@ install(TARGETS ${s4c_exported} s4c EXPORT s4cTargets
 install(EXPORT s4cTargets NAMESPACE s4c:: DESTINATION ${S4C_INSTALL_CMAKEDIR})
 
 # Public headers keep the include names they have in the build tree (<s4c/controller/...>).
+# hw/barrett/ is left out: its library (the optional libbarrett backend) is not installed.
 foreach(part controller sim scenarios hw)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${part}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/s4c/${part}
-          FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
+          FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "barrett" EXCLUDE)
 endforeach()
 
 # Data: what the programs read at run time.

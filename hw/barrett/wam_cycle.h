@@ -23,7 +23,8 @@ namespace hw {
 /// Joints of the largest WAM libbarrett drives here (the 7-DOF follower).
 constexpr int kWamMaxDof = 7;
 
-/// Why the adapter holds; bits, latched until WamCycle::Resume().
+/// Why the adapter holds; bits, latched until WamCycle::Resume() (kWamHoldSafety: for the rest
+/// of the session, since the operator, not the program, ended it).
 enum WamHoldReason : std::uint32_t {
   kWamHoldRequested = 1u << 0,        ///< s4c asked (ArmBackend::Hold: a controller fault)
   kWamHoldNonFiniteInput = 1u << 1,   ///< a joint position, velocity or gravity torque was NaN/inf
@@ -92,7 +93,7 @@ struct WamCycle {
   std::atomic<std::uint32_t> hold_reasons{0};  ///< WamHoldReason bits; 0: s4c commands the arm
 
   void Hold(std::uint32_t reason) noexcept { hold_reasons.fetch_or(reason); }
-  void Resume() noexcept { hold_reasons.store(0); }
+  void Resume() noexcept { hold_reasons.fetch_and(kWamHoldSafety); }
   bool hold_requested() const noexcept { return hold_reasons.load() != 0; }
 };
 

@@ -135,6 +135,20 @@ TEST(WamAdapter, HoldsAtThePoseOfTheFaultWithGravity) {
   for (int j = 0; j < 4; ++j) EXPECT_EQ(bench.torque(j), Recorder::Command(j, 5));
 }
 
+TEST(WamAdapter, ASafetyHoldOutlastsResume) {
+  WamCycle io;
+  Recorder rec(&io);
+  WamBench bench(Config(4, 4), &io, &rec, nullptr);
+  const double q[4] = {0, -2, 0, 3}, dq[4] = {}, g[4] = {0.5, 9, 0.1, 1};
+  bench.SetInputs(q, dq, g);
+  bench.Step();
+  io.Hold(kWamHoldSafety | kWamHoldRequested);  // Shift-idle seen by the session's monitor
+  io.Resume();                                  // a RunLoop::Reset
+  bench.Step();
+  EXPECT_EQ(io.hold_reasons.load(), static_cast<std::uint32_t>(kWamHoldSafety));
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(bench.torque(j), g[j], 1e-12);
+}
+
 TEST(WamAdapter, RefusesANonFiniteTorqueByHolding) {
   WamCycle io;
   Recorder rec(&io);

@@ -6,6 +6,7 @@ add_library(s4c_hw
   packet.cc
   udp_link.cc
   realtime_clock.cc
+  realtime_setup.cc
 )
 add_library(s4c::hw ALIAS s4c_hw)
 target_link_libraries(s4c_hw PUBLIC s4c::core PRIVATE $<BUILD_INTERFACE:s4c_warnings>)

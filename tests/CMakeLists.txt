@@ -27,7 +27,8 @@ foreach(source ${S4C_CORE_TEST_SOURCES})
   list(APPEND S4C_CORE_TESTS $<TARGET_FILE:${name}>)
 endforeach()
 # The hardware side's tests link s4c::hw too, which is as free of MuJoCo as s4c::core.
-foreach(name packet_core_test udp_link_core_test realtime_clock_core_test)
+foreach(name packet_core_test udp_link_core_test realtime_clock_core_test
+             realtime_setup_core_test)
   if(TARGET ${name})
     target_link_libraries(${name} PRIVATE s4c::hw)
   endif()

@@ -1,5 +1,6 @@
 # The hardware side. s4c::hw is what a program on the robot's computer links besides s4c::core:
-# the UDP link and its packet (Eigen and POSIX sockets: no MuJoCo, no OSMesa). The libbarrett backend is optional:
+# the UDP link and its packet, the real-time clock and thread setup, the log queue (Eigen, POSIX
+# sockets and threads: no MuJoCo, no OSMesa). The libbarrett backend is optional:
 # libbarrett is not a Debian package, so it is built only where it is installed
 # (-DS4C_WITH_LIBBARRETT=ON).
 add_library(s4c_hw
@@ -7,9 +8,11 @@ add_library(s4c_hw
   udp_link.cc
   realtime_clock.cc
   realtime_setup.cc
+  log_queue.cc
 )
 add_library(s4c::hw ALIAS s4c_hw)
-target_link_libraries(s4c_hw PUBLIC s4c::core PRIVATE $<BUILD_INTERFACE:s4c_warnings>)
+find_package(Threads REQUIRED)
+target_link_libraries(s4c_hw PUBLIC s4c::core Threads::Threads PRIVATE $<BUILD_INTERFACE:s4c_warnings>)
 
 if(S4C_WITH_LIBBARRETT)
   find_package(Barrett REQUIRED)

@@ -28,7 +28,7 @@ foreach(source ${S4C_CORE_TEST_SOURCES})
 endforeach()
 # The hardware side's tests link s4c::hw too, which is as free of MuJoCo as s4c::core.
 foreach(name packet_core_test udp_link_core_test realtime_clock_core_test
-             realtime_setup_core_test)
+             realtime_setup_core_test log_queue_core_test)
   if(TARGET ${name})
     target_link_libraries(${name} PRIVATE s4c::hw)
   endif()

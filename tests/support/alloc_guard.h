@@ -2,12 +2,13 @@
 // Counts heap allocations made by *any* code in the process (our libraries, Eigen, MuJoCo,
 // libstdc++) while a NoAllocScope is alive, by interposing malloc/calloc/realloc. Stronger than
 // EIGEN_RUNTIME_NO_MALLOC, which only sees Eigen allocations in code compiled with it.
-// Include from exactly one translation unit of a test program. Under AddressSanitizer, which
-// owns malloc itself, counting is off and kAllocationCounting is false (tests skip).
+// Include from exactly one translation unit of a test program. Under AddressSanitizer or
+// ThreadSanitizer, which own malloc themselves, counting is off and kAllocationCounting is
+// false (tests skip).
 
 #include <cstddef>
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define S4C_COUNT_ALLOCATIONS 0
 #else
 #define S4C_COUNT_ALLOCATIONS 1

@@ -18,3 +18,9 @@ if(S4C_WITH_LIBBARRETT)
   find_package(Barrett REQUIRED)
   message(FATAL_ERROR "S4C_WITH_LIBBARRETT: the libbarrett backend is not written yet")
 endif()
+
+# How well this machine keeps the 2 ms cycle: the real-time clock with a bilateral pair's cycle
+# as its workload (hw/loop_bench.cc). Links no MuJoCo either.
+add_executable(s4c-loop-bench loop_bench.cc)
+target_link_libraries(s4c-loop-bench PRIVATE s4c::hw s4c::io s4c::urdf CLI11::CLI11 s4c_warnings)
+install(TARGETS s4c-loop-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -56,6 +56,12 @@ foreach(source ${S4C_TEST_SOURCES})
   endif()
 endforeach()
 
+# The loop bench runs as a program.
+if(TARGET loop_bench_test)
+  target_compile_definitions(loop_bench_test PRIVATE S4C_LOOP_BENCH_BINARY="$<TARGET_FILE:s4c-loop-bench>")
+  add_dependencies(loop_bench_test s4c-loop-bench)
+endif()
+
 # The package test installs this build tree and runs the installed program and the scripts.
 set(package_test_definitions S4C_SOURCE_DIR="${PROJECT_SOURCE_DIR}" S4C_BINARY_DIR="${PROJECT_BINARY_DIR}"
     S4C_CMAKE_COMMAND="${CMAKE_COMMAND}" S4C_CMAKE_GENERATOR="${CMAKE_GENERATOR}")

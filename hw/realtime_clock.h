@@ -116,6 +116,8 @@ class RealTimeClock final : public Clock {
   /// late, else kOk. Real-time safe.
   Status Tick() noexcept override;
 
+  /// CLOCK_MONOTONIC time of the current cycle's scheduled start [ns] (MonotonicNanoseconds).
+  std::int64_t deadline_ns() const noexcept { return start_ns_ + static_cast<std::int64_t>(cycle_) * period_ns_; }
   /// The current cycle's index on the grid (counts skipped cycles too).
   std::uint64_t cycle() const noexcept { return cycle_; }
   std::uint64_t overruns() const noexcept { return overruns_; }

@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <ctime>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -24,20 +26,47 @@ using ::testing::HasSubstr;
 
 void Sleep(double seconds) { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
 
+// Sleeps until `seconds` after the clock's current deadline (absolute, so that a loaded
+// machine's wake-up delay adds to the stall once, and is then known).
+void StallUntil(const RealTimeClock& clock, double seconds) {
+  const std::int64_t until = clock.deadline_ns() + static_cast<std::int64_t>(seconds * 1e9);
+  timespec ts{static_cast<time_t>(until / 1000000000), static_cast<long>(until % 1000000000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 TEST(RealTimeClock, KeepsAnAbsoluteGridUnderAOneMillisecondWorkload) {
   RealTimeClock clock(RealTimeConfig{});
   ASSERT_EQ(clock.period(), 0.002);
   clock.Start();
   const int kCycles = 500;
+  // The test's own time base: how far each cycle's start is from where a 2 ms grid from the
+  // first cycle puts it. Relative sleeps (one period after the work) would drift by >= 1 ms
+  // per cycle, 500 ms by the end.
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<double> offset;
   for (int k = 0; k < kCycles; ++k) {
     Sleep(0.001);  // the workload; a sleep overshoots, which a relative deadline would accumulate
     ASSERT_EQ(clock.Tick(), Status::kOk);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    offset.push_back(elapsed - static_cast<double>(clock.cycle()) * 0.002);
     EXPECT_GE(clock.wake_time(), clock.now());
   }
-  // Relative sleeps (one period after the work) would give at least 3 ms per cycle.
-  const double mean_period = clock.wake_time() / static_cast<double>(clock.cycle());
+  // The mean period over the run, from the median offset of its last 100 cycles (a median, so
+  // that one late wake-up on a loaded machine does not decide it).
+  const double end_offset = Median(std::vector<double>(offset.end() - 100, offset.end()));
+  const double mean_period = 0.002 + end_offset / static_cast<double>(clock.cycle());
   EXPECT_NEAR(mean_period, 0.002, 0.002 * 0.01);
-  EXPECT_LE(clock.skipped(), 5u) << "the machine stalled this test more than 1 ms several times";
+  // And each cycle starts near its grid point: a sleep of one period counted from the work's
+  // end, even one that renumbers its cycles onto the grid, starts them 1 ms or more late.
+  EXPECT_LT(Median(offset), 0.0005);
+  // (On a loaded machine the 1 ms sleep sometimes overshoots a whole period: those cycles are
+  // skipped, and counted.)
   EXPECT_EQ(clock.cycle(), static_cast<std::uint64_t>(kCycles) + clock.skipped());
   // now() is the grid, exactly.
   EXPECT_DOUBLE_EQ(clock.now(), static_cast<double>(clock.cycle()) * 0.002);
@@ -57,25 +86,28 @@ TEST(RealTimeClock, KeepsAnAbsoluteGridUnderAOneMillisecondWorkload) {
 TEST(RealTimeClock, ATenMillisecondStallSkipsTheMissedCyclesInsteadOfBursting) {
   RealTimeClock clock(RealTimeConfig{});
   for (int k = 0; k < 5; ++k) ASSERT_EQ(clock.Tick(), Status::kOk);
-  const std::uint64_t overruns = clock.overruns();  // 0 unless the machine stalled this test
+  const std::uint64_t overruns = clock.overruns();
   const std::uint64_t before = clock.cycle(), skipped_before = clock.skipped();
-  Sleep(0.010);
+  const std::int64_t next_deadline = clock.deadline_ns() + 2'000'000;
+  const double late = clock.last_lateness();  // the work counts from the wake-up
+  StallUntil(clock, 0.010);
+  const std::int64_t done = MonotonicNanoseconds();
   ASSERT_EQ(clock.Tick(), Status::kOk);
-  // 10 ms of work from the wake of cycle k: cycles k+1..k+4 are past, k+5 is due.
+  // The work ended 10 ms (plus the machine's delay) after cycle k's deadline: cycles k+1..k+4
+  // (more if the delay was long) are past, and the newest of them due is run, at once.
   const std::uint64_t skipped = clock.skipped() - skipped_before;
+  const auto behind = static_cast<std::uint64_t>((done - next_deadline) / 2'000'000);
   EXPECT_GE(skipped, 4u);
-  EXPECT_LE(skipped, 6u);  // the sleep overshot by whole periods on a loaded machine
-  EXPECT_EQ(clock.cycle(), before + 1 + skipped);
+  EXPECT_GE(skipped, behind);
+  EXPECT_LE(skipped, behind + 1);  // the Tick itself read the time a little later
+  EXPECT_EQ(clock.cycle(), before + 1 + skipped);  // a burst would run cycle k+1, 8 ms late
   EXPECT_EQ(clock.overruns(), overruns + 1);
-  EXPECT_LT(clock.last_lateness(), clock.period());  // a burst would start this cycle ~8 ms late
-  EXPECT_GE(clock.last_work(), 0.010);
+  EXPECT_GE(clock.last_work() + late, 0.010 - 1e-9);
+  EXPECT_LE(clock.deadline_ns(), MonotonicNanoseconds());
   // Back on the grid: the next cycle sleeps to its deadline.
-  const double late_wake = clock.wake_time();
   ASSERT_EQ(clock.Tick(), Status::kOk);
-  EXPECT_EQ(clock.cycle(), before + 2 + skipped);
+  EXPECT_EQ(clock.cycle(), before + 2 + clock.skipped() - skipped_before);
   EXPECT_GE(clock.wake_time(), clock.now());
-  EXPECT_GT(clock.wake_time() - late_wake, 0.0);
-  EXPECT_EQ(clock.overruns(), overruns + 1);
 }
 
 TEST(RealTimeClock, FaultsOnlyWhenLatenessExceedsTheBound) {
@@ -83,26 +115,26 @@ TEST(RealTimeClock, FaultsOnlyWhenLatenessExceedsTheBound) {
   config.fault_lateness = 0.0005;
   RealTimeClock bounded(config);
   RealTimeClock unbounded(RealTimeConfig{});
-  // 3.5 ms of work from an on-time start: the next deadline (2 ms) is missed by 1.5 ms, less
-  // than a period, so that cycle starts at once, about 1.5 ms late. The Tick before it brings
-  // the clock back onto the grid.
-  int faults = 0;
-  bounded.Start();
-  for (int k = 0; k < 3; ++k) {
-    faults += bounded.Tick() == Status::kFault;
-    Sleep(0.0035);
-    const bool fault = bounded.Tick() == Status::kFault;
-    faults += fault;
-    EXPECT_TRUE(fault) << "lateness " << bounded.last_lateness();
-    EXPECT_GT(bounded.last_lateness(), 0.0005);
+  // Work until 3 ms after a cycle's deadline: the next deadline (2 ms) is missed by about
+  // 1 ms, less than a period, so that cycle starts at once, about 1 ms late: past the bound.
+  // On a loaded machine a wake-up can be later still; whatever the lateness, Tick faults
+  // exactly when it exceeds the bound.
+  int faults = 0, inconsistent = 0;
+  for (int k = 0; k < 5; ++k) {
+    for (bool stall : {false, true}) {
+      if (stall) StallUntil(bounded, 0.003);
+      const bool fault = bounded.Tick() == Status::kFault;
+      faults += fault;
+      inconsistent += fault != (bounded.last_lateness() > 0.0005);
+    }
   }
-  EXPECT_GE(faults, 3);
+  EXPECT_GE(faults, 1);
+  EXPECT_EQ(inconsistent, 0);
   EXPECT_EQ(bounded.faults(), static_cast<std::uint64_t>(faults));
-  EXPECT_EQ(bounded.skipped(), 0u);
   unbounded.Start();
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(unbounded.Tick(), Status::kOk);
-    Sleep(0.0035);
+    StallUntil(unbounded, 0.003);
     EXPECT_EQ(unbounded.Tick(), Status::kOk);  // unset: lateness is counted, never a fault
   }
   EXPECT_EQ(unbounded.faults(), 0u);

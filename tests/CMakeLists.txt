@@ -30,7 +30,8 @@ foreach(source ${S4C_CORE_TEST_SOURCES})
   list(APPEND S4C_CORE_TESTS $<TARGET_FILE:${name}>)
 endforeach()
 # The hardware side's tests link s4c::hw too, which is as free of MuJoCo as s4c::core.
-foreach(name packet_core_test udp_link_core_test impairment_core_test relay_core_test relay_program_core_test)
+foreach(name packet_core_test udp_link_core_test impairment_core_test relay_core_test relay_program_core_test
+             realtime_clock_core_test realtime_setup_core_test log_queue_core_test)
   if(TARGET ${name})
     target_link_libraries(${name} PRIVATE s4c::hw)
   endif()
@@ -62,6 +63,12 @@ foreach(source ${S4C_TEST_SOURCES})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+
+# The loop bench runs as a program.
+if(TARGET loop_bench_test)
+  target_compile_definitions(loop_bench_test PRIVATE S4C_LOOP_BENCH_BINARY="$<TARGET_FILE:s4c-loop-bench>")
+  add_dependencies(loop_bench_test s4c-loop-bench)
+endif()
 
 # The package test installs this build tree and runs the installed program and the scripts.
 set(package_test_definitions S4C_SOURCE_DIR="${PROJECT_SOURCE_DIR}" S4C_BINARY_DIR="${PROJECT_BINARY_DIR}"

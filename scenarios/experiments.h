@@ -187,7 +187,9 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
 TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log);
 
 /// Passive: the two-port never gave out more than kPassivityTolerance of energy
-/// (min_energy > -kPassivityTolerance).
+/// (min_energy > -kPassivityTolerance) and no supervisor fault stopped it. A fault is not
+/// evidence of passivity: once a side faults the other holds (the fault crosses the link), so
+/// the energy a runaway was about to give out is never measured.
 bool Passive(const TrialMetrics& m);
 
 }  // namespace s4c::scenarios

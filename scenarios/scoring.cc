@@ -165,6 +165,6 @@ TrialMetrics Score(const ExperimentConfig& config, const TrialLog& trial) {
   return m;
 }
 
-bool Passive(const TrialMetrics& m) { return m.min_energy > -kPassivityTolerance; }
+bool Passive(const TrialMetrics& m) { return m.faults == 0 && m.min_energy > -kPassivityTolerance; }
 
 }  // namespace s4c::scenarios

@@ -70,7 +70,8 @@ EvaluationResult ControllerOrdering::result_;
 
 // Orderings measured on the experiments' arms (light-link leader, follower with its hand) by
 // `s4c evaluate scenarios/free_motion_cf0.3.yaml scenarios/hard_contact.yaml` (six trials):
-// J2 tracking 4c-DC 0.92, 2c-GC-FF 1.15, 2c-DC 1.50, 4c-GC 1.52, 2c-GC-LFB 1.89, 2c-GC 2.59 %;
+// J2 tracking 4c-DC 1.01 (its five trials without a fault), 2c-GC-FF 1.15, 2c-DC 1.50, 4c-GC 1.52,
+// 2c-GC-LFB 1.89, 2c-GC 2.59 %;
 // J2 leader impedance 2c-GC-FF 19, 4c-DC 30, 2c-DC 35, 2c-GC-LFB 42, 4c-GC 52, 2c-GC 61 N m/rad.
 // On the light leader the operator's torque fed forward (2c-GC-FF) lowers the impedance more
 // than the dynamics compensation does: the leader's own dynamics are small next to it.

@@ -1,15 +1,26 @@
 # The hardware side. s4c::hw is what a program on the robot's computer links besides s4c::core:
-# the UDP link and its packet (Eigen and POSIX sockets: no MuJoCo, no OSMesa). The libbarrett backend is optional:
+# the UDP link and its packet, the real-time clock and thread setup, the log queue (Eigen, POSIX
+# sockets and threads: no MuJoCo, no OSMesa). The libbarrett backend is optional:
 # libbarrett is not a Debian package, so it is built only where it is installed
 # (-DS4C_WITH_LIBBARRETT=ON).
 add_library(s4c_hw
   packet.cc
   udp_link.cc
+  realtime_clock.cc
+  realtime_setup.cc
+  log_queue.cc
 )
 add_library(s4c::hw ALIAS s4c_hw)
-target_link_libraries(s4c_hw PUBLIC s4c::core PRIVATE $<BUILD_INTERFACE:s4c_warnings>)
+find_package(Threads REQUIRED)
+target_link_libraries(s4c_hw PUBLIC s4c::core Threads::Threads PRIVATE $<BUILD_INTERFACE:s4c_warnings>)
 
 if(S4C_WITH_LIBBARRETT)
   find_package(Barrett REQUIRED)
   message(FATAL_ERROR "S4C_WITH_LIBBARRETT: the libbarrett backend is not written yet")
 endif()
+
+# How well this machine keeps the 2 ms cycle: the real-time clock with a bilateral pair's cycle
+# as its workload (hw/loop_bench.cc). Links no MuJoCo either.
+add_executable(s4c-loop-bench loop_bench.cc)
+target_link_libraries(s4c-loop-bench PRIVATE s4c::hw s4c::io s4c::urdf CLI11::CLI11 s4c_warnings)
+install(TARGETS s4c-loop-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,19 +8,7 @@
 
 namespace s4c::scenarios {
 
-SupervisorConfig DefaultSupervisor(const RobotModel& model) {
-  SupervisorConfig s;
-  s.torque_limit = model.effort_limits();
-  s.lower = model.lower_limits();
-  s.upper = model.upper_limits();
-  s.velocity_limit.resize(model.dof());
-  for (int k = 0; k < model.dof(); ++k) {
-    const double v = model.joints()[k].velocity_limit;
-    s.velocity_limit(k) = v > 0 ? 1.5 * v : 10.0;
-    if (!(s.torque_limit(k) > 0)) s.torque_limit(k) = 1e3;
-  }
-  return s;
-}
+SupervisorConfig DefaultSupervisor(const RobotModel& model) { return SupervisorConfig::FromModel(model); }
 
 Bilateral::Bilateral(sim::World& world, BilateralConfig config) : Bilateral(world, std::move(config), LoopArm{}) {}
 

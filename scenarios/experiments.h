@@ -178,6 +178,19 @@ struct TrialMetrics {
   bool stable() const { return faults == 0 && max_position_error < 0.5; }
 };
 
+/// The scene seed of trial `trial` at magnitude `magnitude` (every random source of the plant).
+std::uint64_t TrialSeed(const ExperimentConfig& config, int magnitude, int trial) noexcept;
+/// Free motion: the operator's torque on the leader at time `t` of the trial [N m],
+/// A_j sin(2 pi f_j t + phase_j), phase_j = trial phase_per_trial + j phase_per_joint. The
+/// lockstep trial and a per-arm program's simulated operator apply the same. Real-time safe
+/// (`tau` must have the joints' size).
+void OperatorTorque(const ExperimentConfig& config, int magnitude, int trial, double t, JointVector* tau) noexcept;
+/// Hard contact: the fraction of weight `magnitude` hung on the leader at time `t`, 0..1 (it is
+/// hung on over load_time, so the leader's truth has a range). Real-time safe.
+double WeightLoaded(const ExperimentConfig& config, double t) noexcept;
+/// Hard contact: the weight of magnitude `magnitude` as the payload "weight" of `leader`.
+void AddTrialWeight(const ExperimentConfig& config, int magnitude, sim::ArmSetup* leader);
+
 /// Runs one trial of `controller`. Real-time rules hold inside the loop; the log is preallocated.
 /// With `end_png`, renders the last state from the experiment's camera to that file.
 TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial,

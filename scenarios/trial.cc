@@ -31,6 +31,30 @@ constexpr double kScaleResolution = 1e-4 * kGravity;  // 0.1 g in newtons
 
 }  // namespace
 
+std::uint64_t TrialSeed(const ExperimentConfig& config, int magnitude, int trial) noexcept {
+  return config.seed * 1000u + static_cast<unsigned>(magnitude) * 10u + static_cast<unsigned>(trial);
+}
+
+void OperatorTorque(const ExperimentConfig& config, int magnitude, int trial, double t, JointVector* tau) noexcept {
+  for (int j = 0; j < tau->size(); ++j) {
+    const double phase = config.phase_per_trial * trial + config.phase_per_joint * j;
+    (*tau)(j) = config.amplitudes[magnitude](j) * std::sin(2 * M_PI * config.frequencies(j) * t + phase);
+  }
+}
+
+double WeightLoaded(const ExperimentConfig& config, double t) noexcept {
+  return config.load_time > 0 ? std::min(1.0, t / config.load_time) : 1.0;
+}
+
+void AddTrialWeight(const ExperimentConfig& config, int magnitude, sim::ArmSetup* leader) {
+  sim::Payload p;
+  p.name = "weight";
+  p.link = config.weight_link;
+  p.pos = config.weight_offset;
+  p.mass = config.WeightKg(magnitude);
+  leader->payloads.push_back(p);
+}
+
 Log MakeTrialLog(int n, std::size_t rows) {
   Log log;
   log.AddScalar("t", "s", "time at the start of the cycle");
@@ -57,6 +81,7 @@ class TrialHooks final : public LoopHooks {
              Log& log)
       : config_(config),
         magnitude_(magnitude),
+        trial_(trial),
         world_(world),
         system_(system),
         log_(log),
@@ -72,22 +97,16 @@ class TrialHooks final : public LoopHooks {
         channels_{log.Index("t"), log.Index("q_l"), log.Index("q_f"), log.Index("dq_l"), log.Index("dq_f"),
                   log.Index("tau_h_hat"), log.Index("tau_e_hat"), log.Index("tau_h_true"), log.Index("tau_e_true"),
                   log.Index("scale")} {
-    // Operator torque phases: per trial and joint as the file says (the group's: all zero).
-    const int n = lm_.dof();
-    phase_.resize(n);
-    for (int j = 0; j < n; ++j) phase_(j) = config.phase_per_trial * trial + config.phase_per_joint * j;
-    human_.setZero(n);
+    human_.setZero(lm_.dof());
   }
 
   void BeforeCycle(const RunLoop&) override {
     t_ = world_.time();
-    // The weight is hung on the tool over load_time, so the leader's truth has a range.
-    loaded_ = config_.load_time > 0 ? std::min(1.0, t_ / config_.load_time) : 1.0;
+    loaded_ = WeightLoaded(config_, t_);
     if (contact_) {
       world_.SetPayloadFraction(weight_body_, loaded_);
     } else {
-      for (int j = 0; j < human_.size(); ++j)
-        human_(j) = config_.amplitudes[magnitude_](j) * std::sin(2 * M_PI * config_.frequencies(j) * t_ + phase_(j));
+      OperatorTorque(config_, magnitude_, trial_, t_, &human_);
       leader_.SetExternalJointTorque(human_);
     }
   }
@@ -119,7 +138,7 @@ class TrialHooks final : public LoopHooks {
 
  private:
   const ExperimentConfig& config_;
-  int magnitude_;
+  int magnitude_, trial_;
   sim::World& world_;
   const Bilateral& system_;
   Log& log_;
@@ -131,7 +150,7 @@ class TrialHooks final : public LoopHooks {
   double weight_;
   int weight_link_, scale_, weight_body_;
   std::array<int, 10> channels_;
-  JointVector phase_, human_, q_l_;
+  JointVector human_, q_l_;
   Jacobian J_;
   double t_ = 0, loaded_ = 1;
 };
@@ -141,16 +160,9 @@ class TrialHooks final : public LoopHooks {
 TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial,
                   const std::string& end_png) {
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
-  scene.seed = config.seed * 1000u + static_cast<unsigned>(magnitude) * 10u + static_cast<unsigned>(trial);
+  scene.seed = TrialSeed(config, magnitude, trial);
   for (auto& arm : scene.arms) arm.q_initial = config.start;
-  if (config.kind == ExperimentKind::kHardContact) {
-    sim::Payload p;
-    p.name = "weight";
-    p.link = config.weight_link;
-    p.pos = config.weight_offset;
-    p.mass = config.WeightKg(magnitude);
-    scene.arms[0].payloads.push_back(p);
-  }
+  if (config.kind == ExperimentKind::kHardContact) AddTrialWeight(config, magnitude, &scene.arms[0]);
   sim::World world(scene);
   Bilateral system(world, MakeBilateralConfig(config, controller));
   const std::size_t cycles = static_cast<std::size_t>(std::lround(config.duration / world.control_period()));

@@ -74,9 +74,37 @@ World::World(const SceneConfig& config) : config_(config) {
   mju_user_warning = CountOnlyWarning;
   substeps_ = static_cast<int>(std::lround(config_.control_period / config_.timestep));
 
+  // An omitted arm leaves its include empty and takes its random stream with it: stream i stays
+  // the i-th arm of the scene file's, whichever arms are built.
+  std::vector<std::uint64_t> streams;
+  std::vector<std::string> empty_includes;
+  {
+    std::vector<ArmSetup> kept;
+    for (const std::string& name : config_.omit_arms)
+      if (std::none_of(config_.arms.begin(), config_.arms.end(), [&](const ArmSetup& a) { return a.name == name; })) {
+        std::string names;
+        for (const auto& a : config_.arms) names += (names.empty() ? "" : ", ") + a.name;
+        throw ConfigError("scene: omit_arms: no arm '" + name + "'; the scene's arms: " + names);
+      }
+    for (std::size_t i = 0; i < config_.arms.size(); ++i) {
+      const ArmSetup& a = config_.arms[i];
+      if (std::find(config_.omit_arms.begin(), config_.omit_arms.end(), a.name) != config_.omit_arms.end()) {
+        empty_includes.push_back(a.include_file);
+      } else {
+        kept.push_back(a);
+        streams.push_back(i);
+      }
+    }
+    config_.arms = std::move(kept);
+    config_.omit_arms.clear();
+  }
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   try {
+    // MuJoCo refuses an include without elements, and the arms are included inside their
+    // mounts' bodies: a massless, invisible site stands in for the omitted arm.
+    for (const std::string& include : empty_includes)
+      AddToVfs(vfs.get(), include, "<mujoco><site name=\"omitted/" + include + "\" group=\"5\" size=\"0.001\"/></mujoco>\n");
     for (size_t i = 0; i < config_.arms.size(); ++i) {
       const ArmSetup& setup = config_.arms[i];
       auto arm = std::unique_ptr<SimArm>(new SimArm());
@@ -92,7 +120,7 @@ World::World(const SceneConfig& config) : config_(config) {
       arm->plant_ = setup.plant;
       arm->dof_ = arm->model_->dof();
       arm->period_ = config_.control_period;
-      std::seed_seq seq{static_cast<std::uint64_t>(config_.seed), static_cast<std::uint64_t>(i)};
+      std::seed_seq seq{static_cast<std::uint64_t>(config_.seed), streams[i]};
       arm->rng_.seed(seq);
       arms_.push_back(std::move(arm));
     }

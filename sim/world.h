@@ -55,6 +55,10 @@ struct SceneConfig {
   double control_period = 0.002;  ///< [s]
   double timestep = 0.0005;       ///< physics substep [s]; must divide the control period
   std::uint64_t seed = 1;         ///< seeds every random source of the plant
+  /// Arms of `arms` not to build (a per-arm program simulates only its own arm): each one's
+  /// include becomes an empty MJCF, so the scene file and its MJCF serve one arm as well as
+  /// both. The arms kept draw from the random streams they draw from in the full scene.
+  std::vector<std::string> omit_arms;
 
   /// Throws ConfigError on a bad period, timestep, missing arm field or duplicate name.
   void Validate() const;
@@ -184,7 +188,7 @@ class World {
   const std::vector<std::pair<std::string, std::string>>& generated_mjcf() const noexcept {
     return generated_;
   }
-  /// The scene configuration this world was built from.
+  /// The scene configuration this world was built from (without the omitted arms).
   const SceneConfig& config() const noexcept { return config_; }
 
  private:

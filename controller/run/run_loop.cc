@@ -9,7 +9,8 @@ RunLoop::RunLoop(std::vector<LoopArm> arms, Clock& clock, Link* link)
     : arms_(std::move(arms)), clock_(clock), link_(link) {
   if (arms_.empty() || arms_.size() > 2)
     throw ConfigError("run loop: expected one or two arms, found " + std::to_string(arms_.size()));
-  if (link_ && arms_.size() != 2) throw ConfigError("run loop: a link joins two arms; this loop has one");
+  if (link_ && arms_.size() == 1 && arms_[0].side < 0)
+    throw ConfigError("run loop: arm '" + arms_[0].name + "' is alone on a link: it must name its side (0 or 1)");
   for (const LoopArm& a : arms_) {
     if (!a.backend || !a.controller) throw ConfigError("run loop: arm '" + a.name + "' has no backend or no controller");
     if (a.backend->dof() != a.controller->dof())
@@ -17,6 +18,13 @@ RunLoop::RunLoop(std::vector<LoopArm> arms, Clock& clock, Link* link)
                         " joints, its controller " + std::to_string(a.controller->dof()));
   }
   slots_.resize(arms_.size());
+  for (std::size_t i = 0; i < arms_.size(); ++i) {
+    const int side = arms_[i].side < 0 ? static_cast<int>(i) : arms_[i].side;
+    if (side > 1) throw ConfigError("run loop: arm '" + arms_[i].name + "': side " + std::to_string(side) + ", expected 0 or 1");
+    slots_[i].side = side;
+  }
+  if (arms_.size() == 2 && slots_[0].side == slots_[1].side)
+    throw ConfigError("run loop: arms '" + arms_[0].name + "' and '" + arms_[1].name + "' are on the same side of the link");
   Reset();
 }
 
@@ -44,7 +52,7 @@ Status RunLoop::Cycle(LoopHooks* hooks) noexcept {
     Slot& s = slots_[i];
     ArmBackend& backend = *arms_[i].backend;
     backend.Read(&s.state);
-    s.got = link_ && link_->Receive(i, cycle_, &s.in);
+    s.got = link_ && link_->Receive(s.side, cycle_, &s.in);
     s.status = arms_[i].controller->Update(s.state, s.got ? &s.in : nullptr, &s.tau, &s.out);
     if (s.status == Status::kFault) {
       backend.Hold();
@@ -56,7 +64,7 @@ Status RunLoop::Cycle(LoopHooks* hooks) noexcept {
     worst = Worse(worst, s.status);
   }
   if (link_)
-    for (int i = 0; i < n; ++i) link_->Send(i, slots_[i].out, cycle_);
+    for (int i = 0; i < n; ++i) link_->Send(slots_[i].side, slots_[i].out, cycle_);
   if (hooks) hooks->AfterUpdate(*this);
   clock_status_ = clock_.Tick();
   worst = Worse(worst, clock_status_);

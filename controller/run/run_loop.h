@@ -29,6 +29,9 @@ struct LoopArm {
   std::string name;                  ///< "leader", "follower", ...: names faults
   ArmBackend* backend = nullptr;
   Controller* controller = nullptr;
+  /// Which side of the link this arm is (0 leader, 1 follower); -1: its index in the loop. A
+  /// per-arm program's loop has one arm, which may be either side of its UDP link.
+  int side = -1;
 };
 
 class RunLoop;
@@ -63,8 +66,10 @@ struct FirstFault {
 class RunLoop {
  public:
   /// One or two arms (two: arm i's controller exchanges messages with arm 1 - i over `link`;
-  /// `link` may be null, and must be for one arm). Throws ConfigError on a null backend or
-  /// controller, a dof mismatch, or more than two arms.
+  /// one: with the peer at the far end of `link`, a process of its own, so the arm must name
+  /// its side). `link` may be null. Throws ConfigError on a null backend or controller, a dof
+  /// mismatch, more than two arms, a side outside 0..1, two arms on one side, or one arm on a
+  /// link without a side.
   RunLoop(std::vector<LoopArm> arms, Clock& clock, Link* link = nullptr);
 
   /// Reads every backend and resets every controller at its state; clears the fault record and
@@ -110,6 +115,7 @@ class RunLoop {
     Message in, out;
     Status status = Status::kOk;
     bool got = false;
+    int side = 0;  // the arm's side of the link
   };
   void Bookkeep(Status worst) noexcept;
 

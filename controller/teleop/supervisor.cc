@@ -1,9 +1,32 @@
 #include <s4c/controller/teleop/supervisor.h>
 
+#include <s4c/controller/model/robot_model.h>
+
 #include <cmath>
 #include <string>
 
 namespace s4c {
+
+SupervisorConfig SupervisorConfig::FromModel(const RobotModel& model) {
+  SupervisorConfig s;
+  s.torque_limit = model.effort_limits();
+  s.lower = model.lower_limits();
+  s.upper = model.upper_limits();
+  s.velocity_limit.resize(model.dof());
+  for (int k = 0; k < model.dof(); ++k) {
+    const double v = model.joints()[k].velocity_limit;
+    s.velocity_limit(k) = v > 0 ? 1.5 * v : 10.0;
+    if (!(s.torque_limit(k) > 0)) s.torque_limit(k) = 1e3;
+  }
+  return s;
+}
+
+void SupervisorConfig::FillFrom(const SupervisorConfig& d) {
+  if (torque_limit.size() == 0) torque_limit = d.torque_limit;
+  if (lower.size() == 0) lower = d.lower;
+  if (upper.size() == 0) upper = d.upper;
+  if (velocity_limit.size() == 0) velocity_limit = d.velocity_limit;
+}
 
 void SupervisorConfig::Validate(int dof) const {
   auto check = [dof](const JointVector& v, const char* name, bool positive) {

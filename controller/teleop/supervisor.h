@@ -8,6 +8,8 @@
 
 namespace s4c {
 
+class RobotModel;
+
 struct SupervisorConfig {
   JointVector torque_limit;      ///< |tau| saturation [N m]
   JointVector lower, upper;      ///< position guard [rad]: beyond it the step faults
@@ -24,6 +26,12 @@ struct SupervisorConfig {
   }
   /// Throws FieldError naming the field on a size mismatch or a non-positive limit.
   void Validate(int dof) const;
+  /// The limits of an arm from its model: effort limits, joint limits, and velocity limits of
+  /// 1.5 x the URDF's (the guard trips only on runaway motion). What both the lockstep sim and
+  /// the per-arm programs use unless told otherwise.
+  static SupervisorConfig FromModel(const RobotModel& model);
+  /// Fills each empty limit from `defaults` (a deployment file may state only some).
+  void FillFrom(const SupervisorConfig& defaults);
 };
 
 /// kArmFault: the backend reports the arm faulted or holding (ArmState::status).

@@ -24,3 +24,19 @@ endif()
 add_executable(s4c-loop-bench loop_bench.cc)
 target_link_libraries(s4c-loop-bench PRIVATE s4c::hw s4c::io s4c::urdf CLI11::CLI11 s4c_warnings)
 install(TARGETS s4c-loop-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The per-arm program (issue 11): its core, s4c::arm (the deployment file, one arm side on the
+# UDP link, the real-time loop and thread, the log queue, the summary; no MuJoCo, no OSMesa),
+# and the `sim` backend in a library of its own (a MuJoCo world with this side's arm alone,
+# paced in real time), so that a hardware program is the core plus its own backend.
+add_library(s4c_arm deployment.cc arm_program.cc arm_cli.cc)
+add_library(s4c::arm ALIAS s4c_arm)
+target_link_libraries(s4c_arm PUBLIC s4c::hw s4c::io s4c::urdf CLI11::CLI11 PRIVATE $<BUILD_INTERFACE:s4c_warnings>)
+
+add_library(s4c_arm_sim sim_backend.cc)
+add_library(s4c::arm_sim ALIAS s4c_arm_sim)
+target_link_libraries(s4c_arm_sim PUBLIC s4c_arm s4c::scenarios PRIVATE $<BUILD_INTERFACE:s4c_warnings>)
+
+add_executable(s4c-arm arm_main.cc)
+target_link_libraries(s4c-arm PRIVATE s4c_arm_sim s4c_warnings)
+install(TARGETS s4c-arm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -56,6 +56,11 @@ foreach(source ${S4C_TEST_SOURCES})
   endif()
 endforeach()
 
+# The per-arm program's tests run its core with the sim backend.
+if(TARGET arm_program_test)
+  target_link_libraries(arm_program_test PRIVATE s4c_arm_sim)
+endif()
+
 # The loop bench runs as a program.
 if(TARGET loop_bench_test)
   target_compile_definitions(loop_bench_test PRIVATE S4C_LOOP_BENCH_BINARY="$<TARGET_FILE:s4c-loop-bench>")

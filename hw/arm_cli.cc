@@ -31,13 +31,14 @@ int ArmMain(int argc, char** argv, const std::vector<std::pair<std::string, ArmB
       "s4c-arm: one side (leader or follower) of the bilateral teleoperator, run from a deployment file, over UDP to the "
       "other side's process. The same controller as the lockstep sim, on a real-time loop of absolute deadlines; "
       "SIGINT or SIGTERM stops it cleanly and prints the summary (also written to <log>/summary.json)."};
-  std::string file, backend, local, peer, log;
+  std::string file, backend, local, peer, log, architecture;
   double duration = -1;
   bool link_now = false, progress = true;
   std::string names;
   for (const auto& b : backends) names += (names.empty() ? "" : ", ") + b.first;
   app.add_option("--deployment,-d", file, "deployment file (YAML: role, arm, controller, link, realtime, backend, ...)");
   app.add_option("--backend", backend, "what drives the arm, overriding the file's `backend`: " + names);
+  app.add_option("--architecture", architecture, "controller, overriding controller.architecture (2c-GC, 4c-DC, ...)");
   app.add_option("--duration", duration, "seconds to run, overriding the file's; 0: until SIGINT / SIGTERM");
   app.add_option("--local", local, "address:port to bind, overriding link.local (port 0: any free one)");
   app.add_option("--peer", peer, "the other side's address:port, overriding link.peer");
@@ -49,7 +50,7 @@ int ArmMain(int argc, char** argv, const std::vector<std::pair<std::string, ArmB
   if (score) {
     score_cmd = app.add_subcommand("score", "metrics of a run from its logs: tracking NRMSE, leader impedance (free "
                                             "motion), force tracking and Z11 (hard contact), by the lockstep's scoring");
-    score_cmd->add_option("dirs", score_dirs, "LEADER_LOG_DIR [FOLLOWER_LOG_DIR]")->required()->expected(1, 2);
+    score_cmd->add_option("args", score_dirs, "SCENARIO LEADER_LOG_DIR [FOLLOWER_LOG_DIR]: the scenario file the leader ran, its log folder, the follower's")->required()->expected(2, 3);
   }
   try {
     app.parse(argc, argv);
@@ -74,6 +75,10 @@ int ArmMain(int argc, char** argv, const std::vector<std::pair<std::string, ArmB
       d.link.peer = peer;
     }
     if (!log.empty()) d.log = log;
+    if (!architecture.empty()) {
+      d.controller.architecture = architecture;
+      d.Validate();
+    }
     const ArmBackendFactory* factory = nullptr;
     for (const auto& b : backends)
       if (b.first == d.backend) factory = &b.second;

@@ -274,7 +274,42 @@ TEST(RunLoop, RefusesMismatchedArms) {
               HasSubstr("3"));
   InProcessLink link({});
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { RunLoop({{"leader", &a, &four}}, clock, &link); }),
-              HasSubstr("link joins two arms"));
+              HasSubstr("alone on a link: it must name its side"));
+  FakeArm b(leader, Smooth(4), 0.002, Home());
+  FaultAt other(4, 10);
+  LoopArm x{"leader", &a, &four, 1}, y{"follower", &b, &other, 1};
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { RunLoop({x, y}, clock, &link); }), HasSubstr("on the same side"));
+  x.side = 2;
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { RunLoop({x}, clock, &link); }), HasSubstr("side 2, expected 0 or 1"));
+}
+
+// A per-arm program's loop: one arm, the follower's side of a link whose other end is another
+// process (here: the test, sending as side 0 before each cycle).
+TEST(RunLoop, OneArmOnALinkSendsAndReceivesAsItsSide) {
+  const RobotModel model = LoadModel("leader");
+  FakeArm a(model, Smooth(4), 0.002, Home());
+  FakeClock clock({&a});
+  FaultAt follower(4, 1000);
+  InProcessLink link({});
+  RunLoop loop({{"follower", &a, &follower, 1}}, clock, &link);
+  struct Peer final : LoopHooks {
+    InProcessLink* link;
+    Message m;
+    int heard = 0;
+    void BeforeCycle(const RunLoop& l) override {
+      m.sequence = l.cycle() + 1;
+      m.q = m.dq = m.ddq = m.tau_ext = Home();
+      link->Send(0, m, l.cycle());
+    }
+    void AfterCycle(const RunLoop& l) override {
+      Message in;
+      if (link->Receive(0, l.cycle(), &in)) ++heard;
+    }
+  } peer;
+  peer.link = &link;
+  loop.Run(10, &peer);
+  EXPECT_EQ(follower.heard_, 10);  // side 1 took what side 0 sent, every cycle
+  EXPECT_EQ(peer.heard, 10);       // and its messages went to side 0
 }
 
 // --- estimation on a fake arm -----------------------------------------------------------------

@@ -59,6 +59,12 @@ int ArmMain(int argc, char** argv, const std::vector<std::pair<std::string, ArmB
   }
   try {
     if (score_cmd && score_cmd->parsed()) return score(score_dirs);
+    // First: a signal while the arm and the world are being built stops the run before it starts.
+    struct sigaction sa {};
+    sa.sa_handler = OnStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
     if (file.empty()) {
       std::fprintf(stderr, "s4c-arm: --deployment FILE is required (see --help)\n");
       return 2;
@@ -91,12 +97,7 @@ int ArmMain(int argc, char** argv, const std::vector<std::pair<std::string, ArmB
     std::printf("s4c-arm: %s\n", program.StartLine().c_str());
     std::fflush(stdout);
 
-    struct sigaction sa {};
-    sa.sa_handler = OnStopSignal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
-
+    if (g_stop.load(std::memory_order_relaxed)) program.Stop();
     program.Start();
     const double period = d.realtime.period;
     auto next = std::chrono::steady_clock::now() + std::chrono::seconds(2);

@@ -89,7 +89,7 @@ int ArmMain(int argc, char** argv, const std::vector<std::pair<std::string, ArmB
     for (const auto& b : backends)
       if (b.first == d.backend) factory = &b.second;
     if (!factory) {
-      std::fprintf(stderr, "s4c-arm: backend '%s' is not in this program; it offers: %s\n", d.backend.c_str(), names.c_str());
+      std::fprintf(stderr, "s4c-arm: backend '%s' is not in this program; it offers: %s\n", d.backend.c_str(), names.empty() ? "none" : names.c_str());
       return 2;
     }
     ArmProgram program(d, *factory);

@@ -56,6 +56,15 @@ foreach(source ${S4C_TEST_SOURCES})
   endif()
 endforeach()
 
+# The per-arm program's core (s4c::arm), linked on its own as a hardware build links it before
+# its backend: no simulator, no renderer.
+add_executable(arm_core_program support/arm_core_program.cc)
+target_link_libraries(arm_core_program PRIVATE s4c_arm s4c_warnings)
+add_test(NAME Package.ArmProgramCoreLinksNoSimulator
+         COMMAND ${CMAKE_COMMAND} "-DREADELF=${CMAKE_READELF}" "-DPROGRAMS=$<TARGET_FILE:arm_core_program>"
+                 "-DFORBIDDEN=mujoco;OSMesa;GL;png"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_needed.cmake)
+
 # The per-arm program's tests run its core with the sim backend.
 if(TARGET arm_program_test)
   target_link_libraries(arm_program_test PRIVATE s4c_arm_sim)

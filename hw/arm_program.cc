@@ -179,6 +179,7 @@ ArmProgram::ArmProgram(const Deployment& d, const ArmBackendFactory& backend) : 
   lc.restart_silence = d.link.restart_silence;
   link_ = std::make_unique<UdpLink>(lc);
   clock_ = std::make_unique<RealTimeClock>(d.realtime);
+  setup_ = std::make_unique<RealTimeSetup>(d.realtime);
 
   backend_ = backend(ArmProgramContext{deployment_, *model_, *side_, *clock_});
   if (!backend_) throw ConfigError(d.file + ": backend '" + d.backend + "' could not be built");
@@ -242,7 +243,7 @@ void ArmProgram::Start() {
 }
 
 void ArmProgram::RunRealTime() noexcept {
-  realtime_report_ = RealTimeSetup(deployment_.realtime).Apply(stderr);
+  realtime_report_ = setup_->Apply(stderr);
   loop_->Reset();
   clock_->Start();
   const std::uint64_t cycles = deployment_.duration > 0

@@ -139,6 +139,7 @@ class ArmProgram {
   ArmSide* side_ = nullptr;
   std::unique_ptr<UdpLink> link_;
   std::unique_ptr<RealTimeClock> clock_;
+  std::unique_ptr<RealTimeSetup> setup_;  // built (validated) here, applied by the real-time thread
   std::unique_ptr<ArmProgramBackend> backend_;
   std::unique_ptr<RunLoop> loop_;
   std::unique_ptr<Hooks> hooks_;

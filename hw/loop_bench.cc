@@ -60,20 +60,6 @@ std::string LoadAverage() {
   return one + " " + five + " " + fifteen;
 }
 
-SupervisorConfig Supervisor(const RobotModel& model) {
-  // The model's own limits, as the sim's bilateral scenarios set them.
-  SupervisorConfig s;
-  s.torque_limit = model.effort_limits();
-  s.lower = model.lower_limits();
-  s.upper = model.upper_limits();
-  s.velocity_limit.resize(model.dof());
-  for (int k = 0; k < model.dof(); ++k) {
-    const double v = model.joints()[k].velocity_limit;
-    s.velocity_limit(k) = v > 0 ? 1.5 * v : 10.0;
-    if (!(s.torque_limit(k) > 0)) s.torque_limit(k) = 1e3;
-  }
-  return s;
-}
 
 struct Arm {
   RobotModel model;
@@ -177,7 +163,7 @@ int Main(int argc, char** argv) {
     a.plant = std::make_unique<FakeArm>(a.model, plants[i], rt.period, JointVector::Zero(a.model.dof()));
     ArmSideConfig side;
     side.role = i == 0 ? Role::kLeader : Role::kFollower;
-    side.supervisor = Supervisor(a.model);
+    side.supervisor = SupervisorConfig::FromModel(a.model);
     a.side = MakeController(architecture, {side.role, a.model, a.params, side, rt.period});
   }
   InProcessLink link(LinkConfig{});

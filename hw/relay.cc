@@ -1,4 +1,5 @@
 #include <s4c/hw/relay.h>
+#include <s4c/hw/address.h>
 
 #include <s4c/hw/udp_link.h>
 
@@ -23,25 +24,6 @@ namespace {
 
 static_assert(sizeof(sockaddr_in) <= 16, "an arm's address is kept in 16 bytes");
 
-// The same address grammar as the UDP link's (hw/udp_link.cc), so that one address string
-// works for both: IPv4 dotted quad or "localhost", a colon, a port.
-sockaddr_in ParseAddress(const std::string& text, const char* what) {
-  const auto colon = text.rfind(':');
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  if (colon == std::string::npos)
-    throw ConfigError(std::string(what) + ": expected address:port, found '" + text + "'");
-  const std::string host = text.substr(0, colon), port = text.substr(colon + 1);
-  char* end = nullptr;
-  errno = 0;
-  const long p = std::strtol(port.c_str(), &end, 10);
-  if (port.empty() || *end != '\0' || errno != 0 || p < 0 || p > 65535)
-    throw ConfigError(std::string(what) + ": expected a port 0..65535 after ':', found '" + port + "' in '" + text + "'");
-  if (inet_pton(AF_INET, (host == "localhost" ? std::string("127.0.0.1") : host).c_str(), &a.sin_addr) != 1)
-    throw ConfigError(std::string(what) + ": expected an IPv4 address before ':', found '" + host + "' in '" + text + "'");
-  a.sin_port = htons(static_cast<std::uint16_t>(p));
-  return a;
-}
 
 bool SameAddress(const sockaddr_in& a, const sockaddr_in& b) noexcept {
   return a.sin_port == b.sin_port && a.sin_addr.s_addr == b.sin_addr.s_addr;
@@ -74,9 +56,9 @@ Relay::~Relay() {
 
 void Relay::Bind(Side* side, const std::string& listen, const std::string& arm, const char* what) {
   const std::string listen_what = std::string(what) + "_listen";
-  const sockaddr_in local = ParseAddress(listen, listen_what.c_str());
+  const sockaddr_in local = ParseIpv4Address(listen, listen_what.c_str());
   if (!arm.empty()) {
-    const sockaddr_in a = ParseAddress(arm, what);
+    const sockaddr_in a = ParseIpv4Address(arm, what);
     std::memcpy(side->arm.data(), &a, sizeof a);
     side->has_arm = true;
   }

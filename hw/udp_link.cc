@@ -1,4 +1,5 @@
 #include <s4c/hw/udp_link.h>
+#include <s4c/hw/address.h>
 
 #include <arpa/inet.h>
 #include <cerrno>
@@ -11,11 +12,9 @@
 
 namespace s4c::hw {
 
-namespace {
-
 static_assert(sizeof(sockaddr_in) <= 16, "the peer address is kept in 16 bytes");
 
-sockaddr_in ParseAddress(const std::string& text, const char* what) {
+sockaddr_in ParseIpv4Address(const std::string& text, const char* what) {
   const auto colon = text.rfind(':');
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -33,8 +32,6 @@ sockaddr_in ParseAddress(const std::string& text, const char* what) {
   return a;
 }
 
-}  // namespace
-
 double MonotonicSeconds() noexcept {
   timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -46,7 +43,7 @@ UdpLink::UdpLink(const UdpLinkConfig& c)
       decoder_(c.role == PacketRole::kLeader ? PacketRole::kFollower : PacketRole::kLeader, c.joints) {
   if (c.joints < 1 || c.joints > kPacketJoints)
     throw ConfigError("udp link: joints: expected 1.." + std::to_string(kPacketJoints) + ", found " + std::to_string(c.joints));
-  const sockaddr_in local = ParseAddress(c.local, "udp link: local");
+  const sockaddr_in local = ParseIpv4Address(c.local, "udp link: local");
   fd_ = socket(AF_INET, SOCK_DGRAM, 0);
   if (fd_ < 0) throw ConfigError(std::string("udp link: socket: ") + std::strerror(errno));
   if (bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
@@ -68,7 +65,7 @@ UdpLink::~UdpLink() {
 }
 
 void UdpLink::SetPeer(const std::string& peer) {
-  const sockaddr_in a = ParseAddress(peer, "udp link: peer");
+  const sockaddr_in a = ParseIpv4Address(peer, "udp link: peer");
   std::memcpy(peer_.data(), &a, sizeof a);
   has_peer_ = true;
 }

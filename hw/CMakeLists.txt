@@ -68,6 +68,13 @@ if(S4C_WITH_LIBBARRETT)
   target_link_libraries(s4c_barrett PUBLIC s4c::core s4c_libbarrett PRIVATE s4c_warnings)
 endif()
 
+if(S4C_WITH_LIBBARRETT)
+  # s4c-arm-barrett: the per-arm program on a WAM, s4c::arm plus the barrett backend (no MuJoCo,
+  # no OSMesa). Not installed, as s4c::barrett is not: a GPLv3 combined work.
+  add_executable(s4c-arm-barrett barrett/arm_barrett_main.cc barrett/arm_barrett.cc)
+  target_link_libraries(s4c-arm-barrett PRIVATE s4c_arm s4c::barrett s4c_warnings)
+endif()
+
 # How well this machine keeps the 2 ms cycle: the real-time clock with a bilateral pair's cycle
 # as its workload (hw/loop_bench.cc). Links no MuJoCo either.
 add_executable(s4c-loop-bench loop_bench.cc)

@@ -115,6 +115,8 @@ int ArmMain(int argc, char** argv, const std::vector<std::pair<std::string, ArmB
     const ArmRunSummary s = program.Finish();
     std::printf("%s\n", s.Text().c_str());
     if (!d.log.empty()) std::printf("summary: %s/%s\n", d.log.c_str(), kSummaryFile);
+    // 4: the arm ended the run (Shift-idle, E-stop), whatever the loop saw in its last cycles.
+    if (!s.arm_event.empty()) return 4;
     return s.faulted_cycles > 0 ? 3 : 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "s4c-arm: error: %s\n", e.what());

@@ -153,6 +153,44 @@ class ArmProgram::Hooks final : public LoopHooks {
   LogRecord row_{};
 };
 
+// The loop as a backend that drives the cycle calls it: the same cycle the real-time thread runs
+// (RunRealTime), with the program's clock observing instead of pacing.
+class ArmProgram::Driven final : public DrivenLoop {
+ public:
+  explicit Driven(ArmProgram& p)
+      : p_(p),
+        cycles_(p.deployment_.duration > 0 ? static_cast<std::uint64_t>(std::llround(p.deployment_.duration / p.clock_->period()))
+                                           : std::numeric_limits<std::uint64_t>::max()) {}
+
+  void RunCycle() noexcept override {
+    if (p_.done_.load(std::memory_order_acquire) || p_.stop_.load(std::memory_order_relaxed) || ran_ >= cycles_) {
+      // Between the run's end and the backend's StopCycles the arm still gets cycles: it must
+      // hold, not replay the last torque.
+      p_.backend_->arm().Hold();
+      p_.done_.store(true, std::memory_order_release);
+      return;
+    }
+    p_.clock_->Observe();
+    p_.loop_->Cycle(p_.hooks_.get());
+    p_.clock_->EndWork();
+    ++ran_;
+  }
+  void End(const char* event) noexcept override {
+    const char* none = nullptr;
+    p_.arm_event_.compare_exchange_strong(none, event);
+    p_.stop_.store(true, std::memory_order_relaxed);
+    // Finish may go ahead even if the arm sends no further cycle (an E-stop): StopCycles, not
+    // this flag, is what guarantees no cycle runs while it reads the loop.
+    p_.done_.store(true, std::memory_order_release);
+  }
+  void RequestLink() noexcept override { p_.RequestLink(); }
+
+ private:
+  ArmProgram& p_;
+  const std::uint64_t cycles_;
+  std::uint64_t ran_ = 0;
+};
+
 ArmProgram::ArmProgram(const Deployment& d, const ArmBackendFactory& backend) : deployment_(d) {
   const ArmFile arm = LoadArmFile(d.arm);
   model_ = std::make_unique<RobotModel>(RobotModel::FromUrdfFile(arm.urdf_path, arm.chain));
@@ -213,11 +251,18 @@ ArmProgram::ArmProgram(const Deployment& d, const ArmBackendFactory& backend) : 
   a.side = d.side();
   loop_ = std::make_unique<RunLoop>(std::vector<LoopArm>{a}, backend_->clock(), link_.get());
   hooks_ = std::make_unique<Hooks>(*this, n);
+  if (backend_->drives_cycle()) driven_ = std::make_unique<Driven>(*this);
 }
 
 ArmProgram::~ArmProgram() {
   Stop();
   if (thread_.joinable()) thread_.join();
+  if (driven_ && started_ && !cycles_stopped_) {
+    try {
+      backend_->StopCycles();
+    } catch (...) {
+    }
+  }
 }
 
 void ArmProgram::SetPeer(const std::string& peer) {
@@ -238,6 +283,14 @@ void ArmProgram::Start() {
   if (!deployment_.log.empty()) {
     std::filesystem::create_directories(deployment_.log);
     log_ = std::make_unique<LogWriter>((std::filesystem::path(deployment_.log) / kSideLogFile).string(), columns_);
+  }
+  if (driven_) {
+    // The backend's thread is real-time already (libbarrett's execution manager): the
+    // deployment's realtime block paces and places nothing here.
+    loop_->Reset();
+    clock_->Start();
+    backend_->StartCycles(driven_.get());
+    return;
   }
   thread_ = std::thread([this] { RunRealTime(); });
 }
@@ -268,6 +321,10 @@ ArmProgress ArmProgram::Progress() const noexcept {
 ArmRunSummary ArmProgram::Finish() {
   Stop();
   if (thread_.joinable()) thread_.join();
+  if (driven_ && started_ && !cycles_stopped_) {
+    cycles_stopped_ = true;
+    backend_->StopCycles();
+  }
   ArmRunSummary s;
   s.role = deployment_.role;
   s.architecture = deployment_.controller.architecture;
@@ -295,6 +352,7 @@ ArmRunSummary ArmProgram::Finish() {
   s.faulted_cycles = loop_->faulted_cycles();
   s.first_fault = loop_->DescribeFirstFault();
   s.realtime_warning = realtime_report_.warning;
+  if (const char* e = arm_event_.load()) s.arm_event = e;
   if (log_) {
     const LogWriterReport r = log_->Close();
     s.log_rows = r.written;
@@ -327,6 +385,7 @@ std::string ArmRunSummary::Text() const {
   t += "  faults: " + std::to_string(faulted_cycles) + " cycles" + (first_fault.empty() ? "" : "; first: " + first_fault) + "\n";
   t += "  log: " + std::to_string(log_rows) + " rows, " + std::to_string(log_dropped) + " dropped";
   if (!realtime_warning.empty()) t += "\n  realtime: " + realtime_warning;
+  if (!arm_event.empty()) t += "\n  ended by the arm: " + arm_event;
   return t;
 }
 
@@ -349,7 +408,8 @@ std::string ArmRunSummary::Json() const {
   j += "}, \"peer_restarts\": " + std::to_string(peer_restarts) + "}, \"rtt_median\": " + (rtt_median >= 0 ? num(rtt_median) : "null") +
        ", \"rtt_max\": " + (rtt_max >= 0 ? num(rtt_max) : "null") + ", \"faulted_cycles\": " + std::to_string(faulted_cycles) +
        ", \"first_fault\": " + JsonString(first_fault) + ", \"log_rows\": " + std::to_string(log_rows) +
-       ", \"log_dropped\": " + std::to_string(log_dropped) + ", \"realtime_warning\": " + JsonString(realtime_warning) + "}";
+       ", \"log_dropped\": " + std::to_string(log_dropped) + ", \"realtime_warning\": " + JsonString(realtime_warning) +
+       ", \"arm_event\": " + JsonString(arm_event) + "}";
   return j;
 }
 

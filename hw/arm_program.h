@@ -10,6 +10,10 @@
 // runs RunLoop::Cycle until Stop() or the deployment's duration; it records each cycle into
 // the log queue and publishes a few atomics (Progress) for an ordinary thread to print. The
 // log's writer thread is created before it. Finish() joins both and returns the summary.
+// A backend whose arm drives the cycle (drives_cycle(): libbarrett's execution manager calls
+// the loop every 2 ms) gets no thread and no RealTimeClock ticks from the program: Start()
+// hands it a DrivenLoop, whose RunCycle it calls from its own real-time thread; the clock only
+// observes those cycles for the summary's timing.
 
 #include <s4c/controller/model/robot_model.h>
 #include <s4c/controller/run/run_loop.h>
@@ -37,6 +41,23 @@ struct ArmProgramContext {
   RealTimeClock& clock;     ///< the deadline clock; a self-paced backend's clock() waits on it
 };
 
+/// What the program hands a backend that drives the cycle (ArmProgramBackend::drives_cycle).
+class DrivenLoop {
+ public:
+  /// One loop cycle (hooks, log row, progress); once the run is over (Stop, the deployment's
+  /// duration, End) it runs no controller and makes the arm hold instead. From the backend's
+  /// real-time thread only; real-time safe.
+  virtual void RunCycle() noexcept = 0;
+  /// Ends the run for a reason of the arm's (`event`: a static string, e.g. "Shift-idle",
+  /// "E-stop"; written to the summary as arm_event). Any thread.
+  virtual void End(const char* event) noexcept = 0;
+  /// As ArmProgram::RequestLink (e.g. an operator's key press). Any thread.
+  virtual void RequestLink() noexcept = 0;
+
+ protected:
+  ~DrivenLoop() = default;
+};
+
 /// A backend of the per-arm program: the arm, the loop's clock, and what acts around the loop.
 class ArmProgramBackend {
  public:
@@ -53,6 +74,16 @@ class ArmProgramBackend {
   virtual void RecordExtra(const RunLoop&, double* /*values*/) const noexcept {}
   /// One line for the start message ("sim: scene ..., operator free_motion ...").
   virtual std::string Describe() const = 0;
+
+  /// Whether the arm drives the cycle (the backend calls DrivenLoop::RunCycle each period from
+  /// a thread of its own); false: the program's real-time thread runs the loop on clock().
+  virtual bool drives_cycle() const noexcept { return false; }
+  /// drives_cycle only: starts calling `loop` once per cycle (the loop has been reset on the
+  /// arm's state just before). Configure time; may throw.
+  virtual void StartCycles(DrivenLoop* /*loop*/) {}
+  /// drives_cycle only: no RunCycle runs or follows once it returns, and the arm is left safe.
+  /// Called once, by Finish, from an ordinary thread; may block (e.g. for the operator).
+  virtual void StopCycles() {}
 };
 
 using ArmBackendFactory = std::function<std::unique_ptr<ArmProgramBackend>(const ArmProgramContext&)>;
@@ -82,6 +113,7 @@ struct ArmRunSummary {
   std::string first_fault;                ///< "" without a fault
   std::uint64_t log_rows = 0, log_dropped = 0;
   std::string realtime_warning;           ///< the setup's refusals ("" when granted)
+  std::string arm_event;                  ///< what of the arm's ended the run (DrivenLoop::End), "" if none
   /// One printable paragraph.
   std::string Text() const;
   std::string Json() const;
@@ -117,7 +149,8 @@ class ArmProgram {
   void Start();
   /// Asks the real-time thread to stop after its current cycle. Any thread, async-signal-safe.
   void Stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
-  /// Whether the real-time thread has ended (duration reached or stopped).
+  /// Whether the real-time thread has ended (duration reached, stopped, or, for a backend that
+  /// drives the cycle, the run is over).
   bool done() const noexcept { return done_.load(std::memory_order_acquire); }
   ArmProgress Progress() const noexcept;
   /// Stops, joins, closes the log, writes summary.json into the log folder; returns the summary.
@@ -130,6 +163,7 @@ class ArmProgram {
 
  private:
   class Hooks;
+  class Driven;
   void RunRealTime() noexcept;
 
   Deployment deployment_;
@@ -143,11 +177,14 @@ class ArmProgram {
   std::unique_ptr<ArmProgramBackend> backend_;
   std::unique_ptr<RunLoop> loop_;
   std::unique_ptr<Hooks> hooks_;
+  std::unique_ptr<Driven> driven_;  // drives_cycle backends only
   std::unique_ptr<LogWriter> log_;
   std::vector<std::string> columns_;
   std::thread thread_;
   RealTimeReport realtime_report_;
   std::atomic<bool> stop_{false}, done_{false}, request_{false}, started_{false};
+  std::atomic<const char*> arm_event_{nullptr};
+  bool cycles_stopped_ = false;  // StopCycles called
 };
 
 /// The log's file and the summary's in the log folder.

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 namespace s4c::hw {
 
@@ -27,6 +28,16 @@ void CheckAddress(const std::string& text, const void* field, const std::string&
   // The same spelling UdpLink accepts: a dotted IPv4 address or "localhost".
   if (inet_pton(AF_INET, (host == "localhost" ? std::string("127.0.0.1") : host).c_str(), &a) != 1)
     throw FieldError(field, name, "expected an IPv4 address before ':', found '" + host + "' in '" + text + "'");
+}
+
+int BarrettBackendConfig::BusPort() const noexcept {
+  if (bus.size() < 4 || bus.compare(0, 3, "can") != 0 || bus.size() > 6) return -1;
+  int port = 0;
+  for (std::size_t i = 3; i < bus.size(); ++i) {
+    if (bus[i] < '0' || bus[i] > '9') return -1;
+    port = port * 10 + (bus[i] - '0');
+  }
+  return port;
 }
 
 void Deployment::Validate() const {
@@ -55,6 +66,31 @@ void Deployment::Validate() const {
                      "the operator acts on the leader; a follower's surroundings are its scene (found a follower with an operator)");
   if (sim.operator_kind != SimOperator::kNone && sim.scenario.empty())
     throw FieldError(&sim.operator_kind, "sim.operator", "an operator needs sim.scenario (its torques or weights)");
+  if (barrett.BusPort() < 0)
+    throw FieldError(&barrett.bus, "barrett.bus", "expected a SocketCAN interface can<N> (libbarrett's bus port N), found '" + barrett.bus + "'");
+  if (barrett.dof != 0 && barrett.dof != 4 && barrett.dof != 7)
+    throw FieldError(&barrett.dof, "barrett.dof", "expected 4 or 7 (0: leader 4, follower 7), found " + std::to_string(barrett.dof));
+  const int wam_dof = barrett.ArmDof(leader());
+  auto gains = [&](const JointVector& v, const char* name) {
+    if (v.size() != 0 && v.size() != wam_dof)
+      throw FieldError(&v, name, "expected " + std::to_string(wam_dof) + " values (one per joint of the " + std::to_string(wam_dof) +
+                                     "-DOF WAM), found " + std::to_string(v.size()));
+    for (int j = 0; j < v.size(); ++j)
+      if (!(v(j) >= 0) || !std::isfinite(v(j)))
+        throw FieldError(&v, name, "expected finite values >= 0, found " + FormatNumber(v(j)) + " at J" + std::to_string(j + 1));
+  };
+  gains(barrett.hold_kp, "barrett.hold_kp");
+  gains(barrett.hold_kd, "barrett.hold_kd");
+  if (backend == "barrett") {
+    const bool request = controller.side.link_policy.relink == Relink::kRequest;
+    if (request && barrett.link == BarrettLink::kAuto)
+      throw FieldError(&barrett.link, "barrett.link",
+                       "controller.link_policy.relink is request, so say when to ask: key or start (found auto)");
+    if (!request && barrett.link != BarrettLink::kAuto)
+      throw FieldError(&barrett.link, "barrett.link",
+                       std::string("key and start ask to link, which needs controller.link_policy.relink: request (found ") +
+                           (barrett.link == BarrettLink::kKey ? "key" : "start") + " with relink: auto)");
+  }
   // The realtime block names its fields without the block's prefix; say where they are.
   try {
     realtime.Validate();
@@ -89,6 +125,12 @@ Deployment LoadDeployment(const std::string& path) {
   resolve(&d.log);
   resolve(&d.sim.scene);
   resolve(&d.sim.scenario);
+  resolve(&d.barrett.config);
+  if (d.backend == "barrett" && !d.barrett.config.empty())
+    doc.Validate([&] {
+      if (!std::filesystem::is_regular_file(d.barrett.config))
+        throw FieldError(&d.barrett.config, "barrett.config", "no libbarrett config file '" + d.barrett.config + "'");
+    });
   if (d.parameters.empty())
     d.parameters = yaml::Resolve(d.arm, "../ident/" + d.role + "_coulomb.yaml");
   else

@@ -15,6 +15,7 @@
 //   log: out/leader                   # folder: side.csv and summary.json
 //   backend: sim                      # or barrett (its own program)
 //   sim: {scene: ..., scenario: ..., operator: free_motion, magnitude: 0, trial: 0}
+//   barrett: {config: /etc/barrett/wam4.conf, bus: can0, link: key, ...}   # s4c-arm-barrett
 //
 // Relative paths are resolved against the deployment file's folder. Configure time only.
 
@@ -59,6 +60,48 @@ struct SimBackendConfig {
   }
 };
 
+/// When a side on a WAM asks to link: never (controller.link_policy.relink: auto links by
+/// itself), at each [Enter] on the program's stdin, or once at start (as --link-now).
+enum class BarrettLink { kAuto, kKey, kStart };
+constexpr std::array<EnumName<BarrettLink>, 3> NamesOf(BarrettLink) {
+  return {{{BarrettLink::kAuto, "auto"}, {BarrettLink::kKey, "key"}, {BarrettLink::kStart, "start"}}};
+}
+
+/// The `barrett:` block: the arm through libbarrett (s4c-arm-barrett, docs/libbarrett.md).
+/// Plain data: this library does not link libbarrett.
+struct BarrettBackendConfig {
+  /// libbarrett's configuration of the arm (its wam4.conf, wam7w.conf, or a default.conf that
+  /// includes them; installed under /etc/barrett or <prefix>/share/barrett/config). Empty:
+  /// libbarrett's own choice ($BARRETT_CONFIG_FILE, else /etc/barrett/default.conf).
+  std::string config;
+  std::string bus = "can0";  ///< the SocketCAN interface of the arm's bus, can<N>
+  /// libbarrett's arm: 4 or 7 joints; 0: the paper's arms, a 4-DOF leader and a 7-DOF follower.
+  int dof = 0;
+  /// The adapter's joint PD for the joints s4c does not command and for its holds [N m/rad],
+  /// [N m s/rad], one per libbarrett joint; empty: libbarrett's joint position gains.
+  JointVector hold_kp, hold_kd;
+  /// Wait for the operator's Shift-activate before the loop starts, and for Shift-idle after
+  /// a stop (false: an emulated bus with no pendant).
+  bool wait_for_shift_activate = true;
+  BarrettLink link = BarrettLink::kAuto;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("config", &config);    // libbarrett config file
+    a->Visit("bus", &bus);          // can0, can1, ...
+    a->Visit("dof", &dof);          // 4 or 7; 0: leader 4, follower 7
+    a->Visit("hold_kp", &hold_kp);  // [N m/rad], one per libbarrett joint
+    a->Visit("hold_kd", &hold_kd);  // [N m s/rad]
+    a->Visit("wait_for_shift_activate", &wait_for_shift_activate);
+    a->Visit("link", &link);        // auto, key or start
+  }
+
+  /// dof, with 0 resolved by the role.
+  int ArmDof(bool leader) const noexcept { return dof != 0 ? dof : leader ? 4 : 7; }
+  /// The N of can<N>, or -1 when `bus` is not spelled so.
+  int BusPort() const noexcept;
+};
+
 /// The `link:` block: this side's UDP end.
 struct DeploymentLink {
   std::string local = "0.0.0.0:0";  ///< address:port to bind (port 0: any free one)
@@ -101,6 +144,7 @@ struct Deployment {
   std::string log;             ///< output folder; empty: no log
   std::string backend = "sim";
   SimBackendConfig sim;
+  BarrettBackendConfig barrett;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -116,6 +160,7 @@ struct Deployment {
     a->Visit("log", &log);                        // output folder
     a->Visit("backend", &backend);                // sim or barrett
     a->Visit("sim", &sim);
+    a->Visit("barrett", &barrett);
   }
 
   bool leader() const noexcept { return role == "leader"; }

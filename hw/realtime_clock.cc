@@ -1,5 +1,6 @@
 #include <s4c/hw/realtime_clock.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -124,6 +125,7 @@ void RealTimeClock::Start() noexcept {
   start_ns_ = wake_ns_ = MonotonicNanoseconds();
   cycle_ = overruns_ = skipped_ = faults_ = 0;
   last_lateness_ns_ = last_work_ns_ = 0;
+  observed_ = false;
   lateness_.Clear();
   work_.Clear();
 }
@@ -164,6 +166,36 @@ Status RealTimeClock::Tick() noexcept {
     return Status::kFault;
   }
   return Status::kOk;
+}
+
+void RealTimeClock::Observe() noexcept {
+  const std::int64_t now = MonotonicNanoseconds();
+  if (!observed_) {
+    // The pacer's phase is not ours to choose: the grid starts at its first cycle.
+    start_ns_ = wake_ns_ = now;
+    observed_ = true;
+    return;
+  }
+  std::uint64_t next = cycle_ + 1;
+  std::int64_t deadline = start_ns_ + static_cast<std::int64_t>(next) * period_ns_;
+  const std::int64_t behind = (now - deadline) / period_ns_;
+  if (behind > 0) {
+    next += static_cast<std::uint64_t>(behind);
+    skipped_ += static_cast<std::uint64_t>(behind);
+    deadline += behind * period_ns_;
+  }
+  wake_ns_ = now;
+  cycle_ = next;
+  // A pacer a little ahead of our grid (its clock's rate, its timer's phase) is not late.
+  last_lateness_ns_ = std::max<std::int64_t>(0, now - deadline);
+  lateness_.Add(last_lateness_ns_);
+}
+
+void RealTimeClock::EndWork() noexcept {
+  const std::int64_t done = MonotonicNanoseconds();
+  last_work_ns_ = done - wake_ns_;
+  work_.Add(last_work_ns_);
+  if (done > start_ns_ + static_cast<std::int64_t>(cycle_ + 1) * period_ns_) ++overruns_;
 }
 
 RealTimeSummary RealTimeClock::Summary() const {

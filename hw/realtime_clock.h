@@ -116,6 +116,16 @@ class RealTimeClock final : public Clock {
   /// late, else kOk. Real-time safe.
   Status Tick() noexcept override;
 
+  /// For a loop paced from outside (a backend whose arm drives the cycle, e.g. libbarrett's
+  /// execution manager): the current cycle started now. The first call after Start() puts the
+  /// grid's cycle 0 here; later calls move to the cycle now due (counting the ones jumped over
+  /// as skipped) and measure the lateness against it, so the summary reads as for Tick. Nothing
+  /// sleeps and nothing faults: the pacer owns the deadline. Real-time safe.
+  void Observe() noexcept;
+  /// The current cycle's work ended now (the paced-from-outside counterpart of Tick's first
+  /// half): its work time, and an overrun when it ended after the next cycle was due.
+  void EndWork() noexcept;
+
   /// CLOCK_MONOTONIC time of the current cycle's scheduled start [ns] (MonotonicNanoseconds).
   std::int64_t deadline_ns() const noexcept { return start_ns_ + static_cast<std::int64_t>(cycle_) * period_ns_; }
   /// The current cycle's index on the grid (counts skipped cycles too).
@@ -138,6 +148,7 @@ class RealTimeClock final : public Clock {
   std::int64_t start_ns_ = 0, wake_ns_ = 0;
   std::uint64_t cycle_ = 0, overruns_ = 0, skipped_ = 0, faults_ = 0;
   std::int64_t last_lateness_ns_ = 0, last_work_ns_ = 0;
+  bool observed_ = false;  // Observe() has placed the grid since Start()
   DurationHistogram lateness_, work_;
 };
 

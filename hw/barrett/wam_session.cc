@@ -4,6 +4,7 @@
 #include <s4c/hw/barrett/wam_adapter.h>
 
 #include <barrett/bus/abstract/communications_bus.h>
+#include <barrett/bus/bus_manager.h>
 #include <barrett/products/product_manager.h>
 #include <barrett/products/safety_module.h>
 #include <barrett/systems/helpers.h>
@@ -93,6 +94,7 @@ class ArmOf final : public Arm {
 struct WamSession::Impl {
   WamSessionConfig config;
   WamCycle io;
+  std::unique_ptr<barrett::bus::BusManager> bus;  // the CAN bus opened here (can_port), outlives pm
   std::unique_ptr<barrett::ProductManager> pm;
   std::unique_ptr<Arm> arm;
 };
@@ -107,8 +109,20 @@ WamSession::WamSession(const WamSessionConfig& config) : impl_(new Impl) {
   if (config.adapter.controlled < 1 || config.adapter.controlled > dof)
     throw std::runtime_error("WamSession: adapter.controlled must be in [1, " + std::to_string(dof) + "], found " +
                              std::to_string(config.adapter.controlled));
-  m.pm.reset(new barrett::ProductManager(config.config_file.empty() ? nullptr : config.config_file.c_str(),
-                                         static_cast<barrett::bus::CommunicationsBus*>(config.bus)));
+  barrett::bus::CommunicationsBus* bus = static_cast<barrett::bus::CommunicationsBus*>(config.bus);
+  if (!bus && config.can_port >= 0) {
+    // Opened here rather than by ProductManager, so that a missing bus is named as such
+    // instead of surfacing as a bare socket error, and so that the config file may be an
+    // arm's own (wam4.conf has no bus block).
+    m.bus.reset(new barrett::bus::BusManager);
+    try {
+      m.bus->open(config.can_port);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("no CAN bus 'can" + std::to_string(config.can_port) + "': " + e.what());
+    }
+    bus = m.bus.get();
+  }
+  m.pm.reset(new barrett::ProductManager(config.config_file.empty() ? nullptr : config.config_file.c_str(), bus));
   if (!m.pm->foundSafetyModule())
     throw std::runtime_error("WamSession: no safety module on the bus (expected the WAM's safety board, puck id 10)");
   m.pm->waitForWam(config.prompt_on_zeroing);

@@ -48,6 +48,9 @@ struct WamSessionConfig {
   /// A `barrett::bus::CommunicationsBus*` to use instead of opening the CAN socket (not owned;
   /// void* keeps libbarrett out of this header). Null: the CAN bus of config_file.
   void* bus = nullptr;
+  /// Without `bus`: the SocketCAN port N of can<N> to open; -1: the config file's bus.port.
+  /// A bus that cannot be opened throws "no CAN bus 'can<N>': <libbarrett's reason>".
+  int can_port = -1;
   /// libbarrett's name of the arm's setting group in the config ("wam4", "wam7w"); empty:
   /// what ProductManager finds on the bus.
   std::string wam_setting;

@@ -2,6 +2,7 @@
 // and a leader and a follower program in one test process (two real-time threads, two UDP
 // links on localhost, two simulated arms paced in real time) that sync, link and track.
 
+#include <s4c/controller/run/fake_arm.h>
 #include <s4c/hw/arm_program.h>
 #include <s4c/hw/sim_backend.h>
 #include <s4c/scenarios/config.h>
@@ -107,6 +108,161 @@ TEST(Deployment, ArmDependentSizesAndBlocksAreChecked) {
   path = WriteFile("arm.yaml", "role: leader\narm: nowhere.yaml\nlink: {peer: 127.0.0.1:1}\n");
   e = LoadError(path);
   EXPECT_NE(e.find(path + ":2: arm: "), std::string::npos) << e;
+}
+
+// The barrett block is checked where the other blocks are (s4c::arm, no libbarrett), by
+// file:line:key, whichever program reads the file.
+TEST(Deployment, BarrettBlockIsCheckedByFileLineAndKey) {
+  std::string path = WriteFile("bus.yaml", Minimal("barrett:\n  bus: eth0\n"));
+  std::string e = LoadError(path);
+  EXPECT_NE(e.find(path + ":6: barrett.bus: expected a SocketCAN interface can<N>"), std::string::npos) << e;
+  path = WriteFile("dof.yaml", Minimal("barrett: {dof: 6}\n"));
+  e = LoadError(path);
+  EXPECT_NE(e.find(path + ":5: barrett.dof: expected 4 or 7"), std::string::npos) << e;
+  // The follower's WAM has 7 joints unless told otherwise: its hold gains are 7.
+  path = WriteFile("kp.yaml", Minimal("barrett:\n  hold_kp: [900, 2500, 600, 500]\n", "follower"));
+  e = LoadError(path);
+  EXPECT_NE(e.find(path + ":6: barrett.hold_kp: expected 7 values"), std::string::npos) << e;
+  path = WriteFile("kd.yaml", Minimal("barrett:\n  hold_kd: [10, 20, -5, 2]\n"));
+  e = LoadError(path);
+  EXPECT_NE(e.find(path + ":6: barrett.hold_kd: expected finite values >= 0"), std::string::npos) << e;
+  path = WriteFile("key.yaml", Minimal("backend: barrett\nbarrett: {link: key}\n"));
+  e = LoadError(path);
+  EXPECT_NE(e.find(path + ":6: barrett.link: key and start ask to link, which needs controller.link_policy.relink: request"),
+            std::string::npos) << e;
+  path = WriteFile("request.yaml", Minimal("backend: barrett\ncontroller: {link_policy: {relink: request}}\n"));
+  e = LoadError(path);
+  EXPECT_NE(e.find("barrett.link: controller.link_policy.relink is request, so say when to ask"), std::string::npos) << e;
+  path = WriteFile("conf.yaml", Minimal("backend: barrett\nbarrett: {config: no_such_wam4.conf}\n"));
+  e = LoadError(path);
+  EXPECT_NE(e.find(path + ":6: barrett.config: no libbarrett config file"), std::string::npos) << e;
+  path = WriteFile("typo.yaml", Minimal("barrett: {buss: can0}\n"));
+  e = LoadError(path);
+  EXPECT_NE(e.find(path + ":5: barrett.buss: unknown key"), std::string::npos) << e;
+
+  const Deployment ok = LoadDeployment(WriteFile("ok.yaml", Minimal("backend: barrett\ncontroller: {link_policy: {relink: request}}\n"
+                                                                  "barrett: {bus: can1, link: start}\n", "follower")));
+  EXPECT_EQ(ok.barrett.BusPort(), 1);
+  EXPECT_EQ(ok.barrett.ArmDof(ok.leader()), 7);
+  EXPECT_EQ(ok.barrett.link, BarrettLink::kStart);
+}
+
+TEST(Deployment, BarrettExamplesLoadUpToTheirLibbarrettConfig) {
+  for (const char* f : {"leader_barrett.yaml", "follower_barrett.yaml"}) {
+    // The examples name the lab PCs' /etc/barrett; where that is missing only that is refused.
+    const std::string e = LoadError(Deploy(f));
+    if (!e.empty()) EXPECT_NE(e.find("barrett.config: no libbarrett config file '/etc/barrett/"), std::string::npos) << e;
+  }
+}
+
+// A backend whose arm drives the cycle, as libbarrett's execution manager does: a thread of the
+// backend's calls RunCycle every 2 ms; the program starts no loop of its own.
+class DrivenFakeBackend final : public ArmProgramBackend, public Clock {
+ public:
+  explicit DrivenFakeBackend(const ArmProgramContext& c)
+      : arm_(c.model, ArmPlant::Ideal(c.model.dof()), 0.002, JointVector::Zero(c.model.dof())) {}
+  ~DrivenFakeBackend() override { StopCycles(); }
+  ArmBackend& arm() noexcept override { return arm_; }
+  Clock& clock() noexcept override { return *this; }
+  std::string Describe() const override { return "driven fake"; }
+  bool drives_cycle() const noexcept override { return true; }
+  void StartCycles(DrivenLoop* loop) override {
+    loop_ = loop;
+    thread_ = std::thread([this] {
+      auto next = std::chrono::steady_clock::now();
+      while (!stop_.load()) {
+        loop_->RunCycle();
+        ++calls_;
+        if (arm_.holding()) held_calls_.store(held_calls_.load() + 1);
+        next += std::chrono::milliseconds(2);
+        std::this_thread::sleep_until(next);
+      }
+    });
+  }
+  void StopCycles() override {
+    stop_.store(true);
+    if (thread_.joinable()) {
+      thread_.join();
+      ++stops_;
+    }
+  }
+  // Clock: the arm steps once per cycle; the pace is the thread's.
+  double period() const noexcept override { return 0.002; }
+  double now() const noexcept override { return static_cast<double>(ticks_) * 0.002; }
+  Status Tick() noexcept override {
+    ++ticks_;
+    return arm_.Step();
+  }
+
+  DrivenLoop* loop_ = nullptr;
+  std::atomic<int> held_calls_{0};
+  int calls_ = 0, stops_ = 0;
+
+ private:
+  FakeArm arm_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::uint64_t ticks_ = 0;
+};
+
+Deployment DrivenDeployment(const std::string& log, double duration) {
+  Deployment d = LoadDeployment(WriteFile("driven.yaml", Minimal("", "leader", "127.0.0.1:9")));
+  d.link.local = "127.0.0.1:0";
+  d.duration = duration;
+  d.log = log;
+  return d;
+}
+
+TEST(ArmProgramDriven, TheBackendsCyclesRunTheLoopAndAfterTheEndTheArmHolds) {
+  const fs::path out = fs::temp_directory_path() / "s4c_arm_program_test" / "driven";
+  fs::remove_all(out);
+  DrivenFakeBackend* backend = nullptr;
+  ArmProgram program(DrivenDeployment(out.string(), 0.4), [&](const ArmProgramContext& c) {
+    auto b = std::make_unique<DrivenFakeBackend>(c);
+    backend = b.get();
+    return b;
+  });
+  program.Start();
+  while (!program.done()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // Calls that come between the run's end and StopCycles hold the arm.
+  while (backend->held_calls_.load() < 5) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  const ArmRunSummary s = program.Finish();
+  EXPECT_EQ(backend->stops_, 1);
+  EXPECT_EQ(s.cycles, 200u);
+  EXPECT_EQ(s.log_rows, 200u);
+  EXPECT_GT(backend->calls_, 200);
+  EXPECT_EQ(s.faulted_cycles, 0u) << s.first_fault;
+  EXPECT_EQ(s.arm_event, "");
+  // The program's clock observed the backend's cycles: 199 gaps of about 2 ms, none ticked by it.
+  EXPECT_EQ(s.clock.cycles, 199u);
+  EXPECT_LT(s.clock.lateness_median, 0.002);
+  EXPECT_EQ(s.realtime_warning, "");
+  std::ifstream json(out / kSummaryFile);
+  const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"arm_event\": \"\""), std::string::npos) << text;
+}
+
+TEST(ArmProgramDriven, AnArmEventEndsTheRunAndIsInTheSummary) {
+  const fs::path out = fs::temp_directory_path() / "s4c_arm_program_test" / "driven_event";
+  fs::remove_all(out);
+  DrivenFakeBackend* backend = nullptr;
+  ArmProgram program(DrivenDeployment(out.string(), 0.0), [&](const ArmProgramContext& c) {
+    auto b = std::make_unique<DrivenFakeBackend>(c);
+    backend = b.get();
+    return b;
+  });
+  program.Start();
+  while (program.Progress().cycles < 50) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_FALSE(program.done());
+  backend->loop_->End("E-stop");  // as the session's monitor thread does
+  EXPECT_TRUE(program.done());
+  const ArmRunSummary s = program.Finish();
+  EXPECT_EQ(s.arm_event, "E-stop");
+  EXPECT_GE(s.cycles, 50u);
+  EXPECT_NE(s.Text().find("ended by the arm: E-stop"), std::string::npos);
+  std::ifstream json(out / kSummaryFile);
+  const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"arm_event\": \"E-stop\""), std::string::npos) << text;
 }
 
 // The sim backend's world: the scene file's follower omitted, the leader alone moves as it

@@ -151,7 +151,9 @@ TEST(Deployment, BarrettExamplesLoadUpToTheirLibbarrettConfig) {
   for (const char* f : {"leader_barrett.yaml", "follower_barrett.yaml"}) {
     // The examples name the lab PCs' /etc/barrett; where that is missing only that is refused.
     const std::string e = LoadError(Deploy(f));
-    if (!e.empty()) EXPECT_NE(e.find("barrett.config: no libbarrett config file '/etc/barrett/"), std::string::npos) << e;
+    if (!e.empty()) {
+      EXPECT_NE(e.find("barrett.config: no libbarrett config file '/etc/barrett/"), std::string::npos) << e;
+    }
   }
 }
 

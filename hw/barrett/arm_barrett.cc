@@ -82,7 +82,17 @@ class BarrettBackend final : public ArmProgramBackend, public WamCycleCallback {
                 std::to_string(controlled) + ", safety board faults at " + b + ", link " + LinkName(config_.link);
   }
 
-  ~BarrettBackend() override { StopThreads(); }
+  ~BarrettBackend() override {
+    StopThreads();
+    if (!wait_for_idle_) return;
+    // libbarrett's wait, like its start-up waits, reads no stop flag: a second SIGINT there ends
+    // the process, the arm in libbarrett's position hold, as when any libbarrett program is killed.
+    DefaultStopSignals dfl;
+    try {
+      session_->Stop(true);
+    } catch (...) {
+    }
+  }
 
   ArmBackend& arm() noexcept override { return *arm_; }
   Clock& clock() noexcept override { return *clock_; }
@@ -110,7 +120,10 @@ class BarrettBackend final : public ArmProgramBackend, public WamCycleCallback {
     const auto e = static_cast<WamEvent>(event_.load());
     // After Shift-idle or an E-stop the pendant has already ended the session.
     const bool operator_stopped = e == WamEvent::kShiftIdle || e == WamEvent::kEStop;
-    session_->Stop(config_.wait_for_shift_activate && !operator_stopped);
+    session_->Stop(false);
+    // The wait for Shift-idle comes after the summary is written (the destructor), so that
+    // the run's record does not depend on how the operator ends the session.
+    wait_for_idle_ = config_.wait_for_shift_activate && !operator_stopped;
   }
 
   // On libbarrett's execution-manager thread, inside WamAdapter::operate.
@@ -149,6 +162,7 @@ class BarrettBackend final : public ArmProgramBackend, public WamCycleCallback {
   DrivenLoop* loop_ = nullptr;
   std::thread monitor_, keys_;
   std::atomic<bool> stop_monitor_{false};
+  bool wait_for_idle_ = false;  // set by StopCycles: the destructor asks for Shift-idle
   std::atomic<int> event_{static_cast<int>(WamEvent::kNone)};
 };
 

@@ -24,7 +24,9 @@
 //     libbarrett and the program exits without waiting: the pendant already stopped it;
 //   SIGINT, SIGTERM, the deployment's duration: the adapter holds, libbarrett takes the arm
 //     back (its gravity compensation and a joint position hold at the pose), and, with
-//     wait_for_shift_activate, the operator is asked for Shift-idle before the program exits.
+//     wait_for_shift_activate, once the summary is written (the backend's destructor), the
+//     operator is asked for Shift-idle before the program exits (during that wait SIGINT /
+//     SIGTERM again end the process at once).
 // In both cases the peer sees this side fall silent, unlinks and holds.
 
 #include <s4c/hw/arm_program.h>

@@ -101,3 +101,15 @@ endif()
 if(S4C_WITH_LIBBARRETT)
   add_subdirectory(hw/barrett)
 endif()
+
+# The deployment's end-to-end tests (tests/e2e): s4c-arm processes with simulated arms in real
+# time, through s4c-relay, on localhost. Label e2e; serial, so that no other test competes for
+# the two cores with the arms' 2 ms cycles.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(deployment_e2e e2e/deployment_e2e.cc)
+target_link_libraries(deployment_e2e PRIVATE s4c_arm_sim s4c::scenarios yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main
+                      s4c_warnings)
+target_compile_definitions(deployment_e2e PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}" S4C_ARM_BINARY="$<TARGET_FILE:s4c-arm>"
+                           S4C_RELAY_BINARY="$<TARGET_FILE:s4c-relay>")
+add_dependencies(deployment_e2e s4c-arm s4c-relay)
+gtest_discover_tests(deployment_e2e DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)

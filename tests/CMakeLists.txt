@@ -103,8 +103,9 @@ if(S4C_WITH_LIBBARRETT)
 endif()
 
 # The deployment's end-to-end tests (tests/e2e): s4c-arm processes with simulated arms in real
-# time, through s4c-relay, on localhost. Label e2e; serial, so that no other test competes for
-# the two cores with the arms' 2 ms cycles.
+# time, through s4c-relay, on localhost; label e2e (`ctest -L e2e`), in the default run too: the
+# arms mostly wait for their deadlines (one arm's MuJoCo step per 2 ms cycle), so two e2e tests
+# side by side (ctest -j2) take the label to some 25 s.
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(deployment_e2e e2e/deployment_e2e.cc)
 target_link_libraries(deployment_e2e PRIVATE s4c_arm_sim s4c::scenarios yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main
@@ -112,4 +113,4 @@ target_link_libraries(deployment_e2e PRIVATE s4c_arm_sim s4c::scenarios yaml-cpp
 target_compile_definitions(deployment_e2e PRIVATE S4C_MODELS_DIR="${S4C_MODELS_DIR}" S4C_ARM_BINARY="$<TARGET_FILE:s4c-arm>"
                            S4C_RELAY_BINARY="$<TARGET_FILE:s4c-relay>")
 add_dependencies(deployment_e2e s4c-arm s4c-relay)
-gtest_discover_tests(deployment_e2e DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)
+gtest_discover_tests(deployment_e2e DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 120)

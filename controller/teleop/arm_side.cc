@@ -123,10 +123,11 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
   view.heard_ever = heard_;
   view.status = peer_status_;
   view.delay = round_trip_ >= 0 ? 0.5 * round_trip_ : -1.0;
-  // How long ago the peer last took a message of this side: its hold, the travel of the message
-  // that says so (half the round trip, once measured), and how long this side has had it.
-  if (heard_ && other_.echo_sequence > 0)
-    view.echo_age = other_.echo_hold + std::max(view.delay, 0.0) + (own.t - echo_taken_at_);
+  // How long the peer had gone without a message of this side when it last said so (its hold),
+  // plus how long this side has had that word. Not the travel of the word itself: the delay is
+  // judged on its own (max_delay), and counting it here too made every one-way delay above the
+  // timeout (20 ms) unlinkable, below the policy's 50 ms max_delay (tests/e2e, a 30 ms relay).
+  if (heard_ && other_.echo_sequence > 0) view.echo_age = other_.echo_hold + (own.t - echo_taken_at_);
   if (heard_) view.pose_gap = (other_.q - last_q_).cwiseAbs().maxCoeff();
   life_.Update(own.t, last_q_, view);
   // The coupling: 1 while linked (the law exactly), 0 while holding or moving to the sync pose,

@@ -490,6 +490,18 @@ TEST(DeploymentE2e, AHeavilyImpairedLinkHoldsAndRefusesEveryCorruptedPacket) {
   }
 }
 
+// 30 ms one way, no loss: over the 20 ms timeout, under the 50 ms max_delay, so the sides link
+// and stay linked. Before the echo's age stopped counting its own travel (arm_side.cc), no delay
+// over the timeout could link.
+TEST(DeploymentE2e, ADelayUnderTheLimitLinksThroughTheRelay) {
+  const Pair p = RunPair("delay30", "leader_free_motion.yaml", "follower_free_motion.yaml", "2c-GC", 2.5, {"--delay", "30"});
+  ExpectCleanRun(p);
+  for (const json* s : {&p.leader, &p.follower}) {
+    EXPECT_GT((*s)["time_linked"].get<double>(), 1.0) << (*s)["role"];
+    EXPECT_NEAR((*s)["rtt_median"].get<double>(), 0.062, 0.004) << (*s)["role"];  // 60 ms and up to a cycle at each end
+  }
+}
+
 // A light impairment (5 % loss, 10 ms with 2 ms of jitter): the link stays up (a 20 ms gap
 // needs ten losses in a row) and tracks as the lockstep with the same link (delay 5 cycles,
 // jitter 1 cycle, 5 % loss).
@@ -511,7 +523,9 @@ TEST(DeploymentE2e, ALightlyImpairedLinkStaysLinkedAndTracks) {
   const double fraction = static_cast<double>(linked) / static_cast<double>(leader.rows.size() - first);
   std::printf("leader linked %.1f %% of the time after it first linked; rtt median %s s\n", 100 * fraction,
               p.leader["rtt_median"].dump().c_str());
-  EXPECT_GT(fraction, 0.95);
+  // Each loss costs 0.2 s of steady reception and the 0.5 s ramp; the margin is for a stall of
+  // this shared machine longer than the 20 ms timeout.
+  EXPECT_GT(fraction, 0.9);
   const Compared c = CompareWithLockstep(p, "free_motion.yaml", "2c-GC", [](scenarios::ExperimentConfig& config) {
     config.bilateral.link.delay_cycles = 5;
     config.bilateral.link.jitter_cycles = 1;

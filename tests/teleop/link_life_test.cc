@@ -324,6 +324,19 @@ TEST(FaultsCrossTheLink, ARoundTripOverTheLimitHoldsAndIsMeasured) {
   EXPECT_NEAR(near.side(1).round_trip(), 0.04, 1e-9);
 }
 
+// A one-way delay under max_delay (50 ms) but over the 20 ms timeout links and stays linked:
+// the echo's age counted the echo's own travel too, so no delay above the timeout could link.
+TEST(FaultsCrossTheLink, ADelayOverTheTimeoutButUnderTheLimitStaysLinked) {
+  LinkConfig lc;
+  lc.delay_cycles = 20;  // 40 ms one way
+  Pair pair("2c-GC", LinkPolicy{}, lc);
+  for (int c = 0; c < 1000; ++c) {
+    pair.loop->Cycle();
+    if (c > 100) ASSERT_TRUE(pair.side(0).linked() && pair.side(1).linked()) << "cycle " << c;
+  }
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(pair.side(i).round_trip(), 0.08, 1e-9) << i;
+}
+
 // The deployment's life on fake arms: the arms start apart, move to the sync pose, link with the
 // coupling ramped in, lose the link (cut), hold, and re-link when it is back. Every transition
 // is continuous; the test measures the largest per-cycle torque step within 10 cycles of each

@@ -105,7 +105,7 @@ endif()
 # The deployment's end-to-end tests (tests/e2e): s4c-arm processes with simulated arms in real
 # time, through s4c-relay, on localhost; label e2e (`ctest -L e2e`), in the default run too: the
 # arms mostly wait for their deadlines (one arm's MuJoCo step per 2 ms cycle), so two e2e tests
-# side by side (ctest -j2) take the label to some 25 s.
+# side by side (ctest -j2) take the label to some 28 s.
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(deployment_e2e e2e/deployment_e2e.cc)
 target_link_libraries(deployment_e2e PRIVATE s4c_arm_sim s4c::scenarios yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main

@@ -332,7 +332,9 @@ TEST(FaultsCrossTheLink, ADelayOverTheTimeoutButUnderTheLimitStaysLinked) {
   Pair pair("2c-GC", LinkPolicy{}, lc);
   for (int c = 0; c < 1000; ++c) {
     pair.loop->Cycle();
-    if (c > 100) ASSERT_TRUE(pair.side(0).linked() && pair.side(1).linked()) << "cycle " << c;
+    if (c > 100) {
+      ASSERT_TRUE(pair.side(0).linked() && pair.side(1).linked()) << "cycle " << c;
+    }
   }
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(pair.side(i).round_trip(), 0.08, 1e-9) << i;
 }

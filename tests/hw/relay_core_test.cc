@@ -89,6 +89,18 @@ struct Rig {
     stop = true;
     if (loop.joinable()) loop.join();
   }
+  // Sends messages 1..n from the leader, `gap` apart, draining the follower as it goes; then
+  // drains it for `settle` seconds more and stops the relay, so its counters are final.
+  void Stream(std::uint64_t n, std::chrono::microseconds gap, double settle) {
+    Message m;
+    for (std::uint64_t k = 1; k <= n; ++k) {
+      leader.Send(0, MakeMessage(k), 0);
+      follower.Receive(1, 0, &m);
+      std::this_thread::sleep_for(gap);
+    }
+    Settle(settle);
+    Stop();
+  }
   // Drains the follower for `seconds`.
   void Settle(double seconds) {
     Message m;
@@ -151,14 +163,7 @@ TEST(Relay, LostPacketsAreMissing) {
   c.seed = 4;
   Rig rig(c);
   constexpr std::uint64_t kN = 2000;
-  Message m;
-  for (std::uint64_t k = 1; k <= kN; ++k) {
-    rig.leader.Send(0, MakeMessage(k), 0);
-    rig.follower.Receive(1, 0, &m);
-    std::this_thread::sleep_for(std::chrono::microseconds(100));
-  }
-  rig.Settle(0.05);
-  rig.Stop();
+  rig.Stream(kN, std::chrono::microseconds(100), 0.05);
   const ImpairmentCounters& n = rig.relay->to_follower().counters();
   const std::uint64_t arrived = rig.follower.decoder().count(PacketVerdict::kAccepted);
   EXPECT_EQ(n.received, kN);
@@ -197,14 +202,7 @@ TEST(Relay, DuplicatesAreRefusedAsRepeatedSequences) {
   c.seed = 5;
   Rig rig(c);
   constexpr std::uint64_t kN = 1000;
-  Message m;
-  for (std::uint64_t k = 1; k <= kN; ++k) {
-    rig.leader.Send(0, MakeMessage(k), 0);
-    rig.follower.Receive(1, 0, &m);
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-  rig.Settle(0.05);
-  rig.Stop();
+  rig.Stream(kN, std::chrono::microseconds(200), 0.05);
   const ImpairmentCounters& n = rig.relay->to_follower().counters();
   const PacketDecoder& d = rig.follower.decoder();
   ExpectBinomial(n.duplicated, kN, c.duplicate, "duplicated");
@@ -221,14 +219,7 @@ TEST(Relay, ReorderedPacketsAreRefusedAsOldSequences) {
   c.seed = 6;
   Rig rig(c);
   constexpr std::uint64_t kN = 1000;
-  Message m;
-  for (std::uint64_t k = 1; k <= kN; ++k) {
-    rig.leader.Send(0, MakeMessage(k), 0);
-    rig.follower.Receive(1, 0, &m);
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-  rig.Settle(0.1);
-  rig.Stop();
+  rig.Stream(kN, std::chrono::microseconds(500), 0.1);
   const ImpairmentCounters& n = rig.relay->to_follower().counters();
   const PacketDecoder& d = rig.follower.decoder();
   ExpectBinomial(n.reordered, kN, c.reorder, "reordered");

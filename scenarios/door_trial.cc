@@ -1,6 +1,7 @@
 // One door-opening run: the operator's hand plan, the latch, contacts, key frames and video.
 
 #include <s4c/scenarios/door_study.h>
+#include <s4c/scenarios/hand_plan.h>
 
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/config.h>
@@ -50,55 +51,6 @@ BodyPart PartOf(const std::string& body) {
 double MinJerk(double tau) { return tau * tau * tau * (10 - 15 * tau + 6 * tau * tau); }
 double MinJerkRate(double tau) { return 30 * tau * tau * (1 - 2 * tau + tau * tau); }
 
-// The hand's desired pose over time: minimum-jerk moves between the mapped waypoints, the
-// orientation turned about one fixed axis (of the segment's start frame) with the same profile.
-class HandPlan {
- public:
-  HandPlan(const Eigen::Vector3d& start, const Eigen::Matrix3d& start_R, const std::vector<Waypoint>& waypoints,
-           const MappedPlan& targets) {
-    Eigen::Vector3d from = start;
-    Eigen::Matrix3d from_R = start_R;
-    double t = 0;
-    for (size_t i = 0; i < waypoints.size(); ++i) {
-      const Eigen::Matrix3d& to_R = targets.leader_orientations[i];
-      const Eigen::AngleAxisd turn(from_R.transpose() * to_R);
-      segments_.push_back({t, waypoints[i].time, waypoints[i].hold, from, targets.leader_targets[i], from_R,
-                           turn.angle() * turn.axis()});
-      t += waypoints[i].time + waypoints[i].hold;
-      from = targets.leader_targets[i];
-      from_R = to_R;
-    }
-  }
-  // Desired pose and twist at t; `phase` = the waypoint being approached or held.
-  void At(double t, sim::HandTarget* target, int* phase) const noexcept {
-    for (size_t i = 0; i < segments_.size(); ++i) {
-      const Segment& s = segments_[i];
-      if (t < s.start + s.move + s.hold || i + 1 == segments_.size()) {
-        const double tau = std::clamp((t - s.start) / s.move, 0.0, 1.0);
-        const double f = MinJerk(tau), rate = tau > 0 && tau < 1 ? MinJerkRate(tau) / s.move : 0.0;
-        target->x = s.from + f * (s.to - s.from);
-        target->v = rate * (s.to - s.from);
-        const double angle = s.turn.norm();
-        target->R = angle > 1e-12 ? Eigen::Matrix3d(s.from_R * Eigen::AngleAxisd(f * angle, s.turn / angle)) : s.from_R;
-        // R(f) = R_a exp(f [u]): the body rate is u df/dt, in world axes R_a u df/dt.
-        target->w = rate * (s.from_R * s.turn);
-        *phase = static_cast<int>(i);
-        return;
-      }
-    }
-  }
-  double ArrivalTime(int i) const { return segments_[i].start + segments_[i].move; }
-
- private:
-  struct Segment {
-    double start, move, hold;
-    Eigen::Vector3d from, to;
-    Eigen::Matrix3d from_R;
-    Eigen::Vector3d turn;  // rotation vector from from_R to the waypoint's, in from_R's axes
-  };
-  std::vector<Segment> segments_;
-};
-
 Eigen::Isometry3d BodyPose(const mjModel* m, const mjData* d, const std::string& body) {
   const int id = mj_name2id(m, mjOBJ_BODY, body.c_str());
   if (id < 0) throw ConfigError("scene: no body '" + body + "'");
@@ -112,6 +64,48 @@ Eigen::Isometry3d BodyPose(const mjModel* m, const mjData* d, const std::string&
 
 
 }  // namespace
+
+HandPlan::HandPlan(const Eigen::Vector3d& start, const Eigen::Matrix3d& start_R, const std::vector<Waypoint>& waypoints,
+                   const MappedPlan& targets) {
+  Eigen::Vector3d from = start;
+  Eigen::Matrix3d from_R = start_R;
+  double t = 0;
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const Eigen::Matrix3d& to_R = targets.leader_orientations[i];
+    const Eigen::AngleAxisd turn(from_R.transpose() * to_R);
+    segments_.push_back({t, waypoints[i].time, waypoints[i].hold, from, targets.leader_targets[i], from_R,
+                         turn.angle() * turn.axis()});
+    t += waypoints[i].time + waypoints[i].hold;
+    from = targets.leader_targets[i];
+    from_R = to_R;
+  }
+}
+
+void HandPlan::At(double t, sim::HandTarget* target, int* phase) const noexcept {
+  for (size_t i = 0; i < segments_.size(); ++i) {
+    const Segment& s = segments_[i];
+    if (t < s.start + s.move + s.hold || i + 1 == segments_.size()) {
+      const double tau = std::clamp((t - s.start) / s.move, 0.0, 1.0);
+      const double f = MinJerk(tau), rate = tau > 0 && tau < 1 ? MinJerkRate(tau) / s.move : 0.0;
+      target->x = s.from + f * (s.to - s.from);
+      target->v = rate * (s.to - s.from);
+      const double angle = s.turn.norm();
+      target->R = angle > 1e-12 ? Eigen::Matrix3d(s.from_R * Eigen::AngleAxisd(f * angle, s.turn / angle)) : s.from_R;
+      // R(f) = R_a exp(f [u]): the body rate is u df/dt, in world axes R_a u df/dt.
+      target->w = rate * (s.from_R * s.turn);
+      *phase = static_cast<int>(i);
+      return;
+    }
+  }
+}
+
+HandPlan MakeHandPlan(const DoorStudyConfig& config, const sim::World& world, const MappedPlan& mapped) {
+  const int site = mj_name2id(world.model(), mjOBJ_SITE, ("leader/" + config.hand.hand_link).c_str());
+  if (site < 0) throw ConfigError(config.file + ": operator.hand_link: the leader has no link '" + config.hand.hand_link + "'");
+  const Eigen::Vector3d start(world.data()->site_xpos + 3 * site);
+  const Eigen::Matrix3d start_R = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(world.data()->site_xmat + 9 * site);
+  return HandPlan(start, start_R, config.hand.waypoints, mapped);
+}
 
 MappedPlan MapPlanToLeader(const DoorStudyConfig& config, sim::World& world) {
   const sim::SimArm& follower = world.arm("follower");
@@ -326,13 +320,8 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   sim::World world(scene);
   sim::Door door(world, config.door);
   Bilateral system(world, MakeBilateralConfig(config.settings, controller));
-  const MappedPlan mapped = MapPlanToLeader(config, world);
-  const int hand_site = mj_name2id(world.model(), mjOBJ_SITE, ("leader/" + config.hand.hand_link).c_str());
-  if (hand_site < 0) throw ConfigError(config.file + ": operator.hand_link: the leader has no link '" + config.hand.hand_link + "'");
+  const HandPlan plan = MakeHandPlan(config, world, MapPlanToLeader(config, world));
   sim::OperatorHand hand(world, "leader", config.hand.hand_link, config.hand);
-  const Eigen::Vector3d hand_start(world.data()->site_xpos + 3 * hand_site);
-  const Eigen::Matrix3d hand_start_R = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(world.data()->site_xmat + 9 * hand_site);
-  const HandPlan plan(hand_start, hand_start_R, config.hand.waypoints, mapped);
 
   DoorLog log;
   log.controller = controller;

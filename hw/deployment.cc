@@ -65,7 +65,7 @@ void Deployment::Validate() const {
     throw FieldError(&sim.operator_kind, "sim.operator",
                      "the operator acts on the leader; a follower's surroundings are its scene (found a follower with an operator)");
   if (sim.operator_kind != SimOperator::kNone && sim.scenario.empty())
-    throw FieldError(&sim.operator_kind, "sim.operator", "an operator needs sim.scenario (its torques or weights)");
+    throw FieldError(&sim.operator_kind, "sim.operator", "an operator needs sim.scenario (its torques, weights or hand plan)");
   if (barrett.BusPort() < 0)
     throw FieldError(&barrett.bus, "barrett.bus", "expected a SocketCAN interface can<N> (libbarrett's bus port N), found '" + barrett.bus + "'");
   if (barrett.dof != 0 && barrett.dof != 4 && barrett.dof != 7)

@@ -14,7 +14,7 @@
 //   duration: 0                       # [s]; 0: until SIGINT or SIGTERM
 //   log: out/leader                   # folder: side.csv and summary.json
 //   backend: sim                      # or barrett (its own program)
-//   sim: {scene: ..., scenario: ..., operator: free_motion, magnitude: 0, trial: 0}
+//   sim: {scene: ..., scenario: ..., operator: free_motion, magnitude: 0, trial: 0}   # or weights, door
 //   barrett: {config: /etc/barrett/wam4.conf, bus: can0, link: key, ...}   # s4c-arm-barrett
 //
 // Relative paths are resolved against the deployment file's folder. Configure time only.
@@ -30,17 +30,21 @@
 namespace s4c::hw {
 
 /// What acts on a simulated leader: nothing, the free-motion operator torques of a scenario
-/// (its magnitude and trial: the lockstep trial's torques, phases included), or the weights of
-/// a hard-contact scenario hung on its tool.
-enum class SimOperator { kNone, kFreeMotion, kWeights };
-constexpr std::array<EnumName<SimOperator>, 3> NamesOf(SimOperator) {
-  return {{{SimOperator::kNone, "none"}, {SimOperator::kFreeMotion, "free_motion"}, {SimOperator::kWeights, "weights"}}};
+/// (its magnitude and trial: the lockstep trial's torques, phases included), the weights of
+/// a hard-contact scenario hung on its tool, or the door study's operator hand (sim/door_hand.h)
+/// following its plan.
+enum class SimOperator { kNone, kFreeMotion, kWeights, kDoor };
+constexpr std::array<EnumName<SimOperator>, 4> NamesOf(SimOperator) {
+  return {{{SimOperator::kNone, "none"},
+           {SimOperator::kFreeMotion, "free_motion"},
+           {SimOperator::kWeights, "weights"},
+           {SimOperator::kDoor, "door"}}};
 }
 
 /// The `sim:` block: a simulated arm of its own, paced in real time.
 struct SimBackendConfig {
   std::string scene;      ///< scene file; default: the scenario's scene, else models' scenes/teleop.yaml
-  std::string scenario;   ///< a free-motion or hard-contact scenario file (the operator, the start pose, the seed)
+  std::string scenario;   ///< a free-motion, hard-contact or door scenario file (the operator, the start pose, the seed)
   SimOperator operator_kind = SimOperator::kNone;  ///< leader only; the follower has the scene
   int magnitude = 0;      ///< row of the scenario's amplitudes or weights
   int trial = 0;          ///< the trial (its phase and its scene seed)
@@ -52,7 +56,7 @@ struct SimBackendConfig {
   void Serialize(Archive* a) {
     a->Visit("scene", &scene);
     a->Visit("scenario", &scenario);
-    a->Visit("operator", &operator_kind);         // none, free_motion or weights (leader)
+    a->Visit("operator", &operator_kind);         // none, free_motion, weights or door (leader)
     a->Visit("magnitude", &magnitude);            // 0-based row of amplitudes / weights
     a->Visit("trial", &trial);                    // 0-based
     a->Visit("start", &start);                    // [rad], one per joint

@@ -95,9 +95,11 @@ class SpscQueue {
   std::uint64_t cached_head_ = 0;
 };
 
-/// One row of a log: up to kMaxValues numbers.
+/// One row of a log: up to kMaxValues numbers. The door rehearsal's 4-joint leader logs 52
+/// (the hand's pose, target and force besides the side's own); 64 leaves room for one more
+/// backend's columns at 8 MB for the default queue.
 struct LogRecord {
-  static constexpr int kMaxValues = 48;
+  static constexpr int kMaxValues = 64;
   int count = 0;
   std::array<double, kMaxValues> values;
 };

@@ -1,7 +1,12 @@
 #include <s4c/hw/sim_backend.h>
 
+#include <s4c/controller/io/archive.h>
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/config.h>
+#include <s4c/scenarios/door_study.h>
+#include <s4c/scenarios/hand_plan.h>
+#include <s4c/sim/door.h>
+#include <s4c/sim/door_hand.h>
 #include <s4c/sim/world.h>
 
 #include <cmath>
@@ -15,6 +20,15 @@
 namespace s4c::hw {
 
 namespace {
+
+// A door-study file, not a trial scenario: it has the door study's door: or operator: block
+// (in itself or in a base file it extends).
+bool IsDoorScenario(const std::string& path) {
+  const yaml::Document doc = yaml::Document::Open(path, "scenario file", /*allow_base=*/true);
+  for (const yaml::Layer& layer : doc.layers())
+    if (layer.node.IsMap() && (layer.node["door"] || layer.node["operator"])) return true;
+  return false;
+}
 
 constexpr double kGravity = 9.81;                      // as the lockstep trial's weight torque
 constexpr double kScaleResolution = 1e-4 * kGravity;   // 0.1 g in newtons, as the lockstep's scale
@@ -43,34 +57,57 @@ class SimBackend final : public ArmProgramBackend, public LoopHooks {
     const Deployment& d = c.deployment;
     const SimBackendConfig& s = d.sim;
     const bool has_scenario = !s.scenario.empty();
-    if (has_scenario) experiment_ = scenarios::LoadExperiment(s.scenario);
+    door_scenario_ = has_scenario && IsDoorScenario(s.scenario);
+    if (door_scenario_)
+      door_study_ = scenarios::LoadDoorStudy(s.scenario);
+    else if (has_scenario)
+      experiment_ = scenarios::LoadExperiment(s.scenario);
     kind_ = s.operator_kind;
-    if (kind_ == SimOperator::kFreeMotion && experiment_.kind != scenarios::ExperimentKind::kFreeMotion)
-      throw ConfigError(d.file + ": sim.operator: free_motion needs a free-motion scenario; " + s.scenario + " is " +
-                        (experiment_.kind == scenarios::ExperimentKind::kFreeMotion ? "free_motion" : "hard_contact"));
-    if (kind_ == SimOperator::kWeights && experiment_.kind != scenarios::ExperimentKind::kHardContact)
-      throw ConfigError(d.file + ": sim.operator: weights needs a hard-contact scenario; " + s.scenario + " is " +
-                        (experiment_.kind == scenarios::ExperimentKind::kFreeMotion ? "free_motion" : "hard_contact"));
-    if (kind_ != SimOperator::kNone && s.magnitude >= experiment_.magnitudes())
+    const std::string what = door_scenario_ ? "door"
+                             : experiment_.kind == scenarios::ExperimentKind::kFreeMotion ? "free_motion"
+                                                                                         : "hard_contact";
+    if (kind_ == SimOperator::kFreeMotion && what != "free_motion")
+      throw ConfigError(d.file + ": sim.operator: free_motion needs a free-motion scenario; " + s.scenario + " is " + what);
+    if (kind_ == SimOperator::kWeights && what != "hard_contact")
+      throw ConfigError(d.file + ": sim.operator: weights needs a hard-contact scenario; " + s.scenario + " is " + what);
+    if (kind_ == SimOperator::kDoor && !door_scenario_)
+      throw ConfigError(d.file + ": sim.operator: door needs a door scenario (its operator: block); " + s.scenario + " is " + what);
+    if ((kind_ == SimOperator::kFreeMotion || kind_ == SimOperator::kWeights) && s.magnitude >= experiment_.magnitudes())
       throw ConfigError(d.file + ": sim.magnitude: " + std::to_string(s.magnitude) + ", but " + s.scenario + " has " +
                         std::to_string(experiment_.magnitudes()) + " magnitudes");
     magnitude_ = s.magnitude;
     trial_ = s.trial;
     delay_ = s.operator_delay;
 
-    const std::string scene_path = !s.scene.empty() ? s.scene
-                                   : has_scenario  ? scenarios::ModelPath(experiment_.scene)
-                                                   : scenarios::ModelPath("scenes/teleop.yaml");
+    const std::string scene_path = !s.scene.empty()   ? s.scene
+                                   : door_scenario_  ? scenarios::ModelPath(door_study_.scene)
+                                   : has_scenario    ? scenarios::ModelPath(experiment_.scene)
+                                                     : scenarios::ModelPath("scenes/teleop.yaml");
     sim::SceneConfig scene = scenarios::LoadScene(scene_path);
-    if (has_scenario) scene.seed = scenarios::TrialSeed(experiment_, magnitude_, trial_);
-    const JointVector start = s.start.size() ? s.start : has_scenario ? experiment_.start : JointVector();
+    if (door_scenario_)
+      scene.seed = door_study_.settings.seed;  // the lockstep door run's
+    else if (has_scenario)
+      scene.seed = scenarios::TrialSeed(experiment_, magnitude_, trial_);
+    const JointVector start = s.start.size()    ? s.start
+                              : door_scenario_ ? door_study_.settings.start
+                              : has_scenario   ? experiment_.start
+                                               : JointVector();
+    for (sim::ArmSetup& a : scene.arms)
+      if (start.size()) a.q_initial = start;
+    // The hand plan is mapped through both arms' kinematics and the door's world frame, as the
+    // lockstep run maps it: in a world of the whole scene, built here once and dropped.
+    scenarios::MappedPlan mapped;
+    if (kind_ == SimOperator::kDoor) {
+      sim::World both(scene);
+      mapped = scenarios::MapPlanToLeader(door_study_, both);
+    }
     bool found = false;
     for (sim::ArmSetup& a : scene.arms) {
-      if (start.size()) a.q_initial = start;
       if (a.name == d.role) {
         found = true;
         // The lockstep hangs the weight on the leader's tool in every hard-contact trial.
         if (kind_ == SimOperator::kWeights) scenarios::AddTrialWeight(experiment_, magnitude_, &a);
+        if (kind_ == SimOperator::kDoor) sim::AddHandPayload(&a, door_study_.hand.hand_link, door_study_.hand);
       } else {
         scene.omit_arms.push_back(a.name);
       }
@@ -96,17 +133,29 @@ class SimBackend final : public ArmProgramBackend, public LoopHooks {
       weight_ = experiment_.WeightKg(magnitude_);
       world_->SetPayloadFraction(weight_body_, 0.0);
     }
+    if (kind_ == SimOperator::kDoor) {
+      plan_.emplace(scenarios::MakeHandPlan(door_study_, *world_, mapped));
+      hand_ = std::make_unique<sim::OperatorHand>(*world_, d.role, door_study_.hand.hand_link, door_study_.hand);
+    }
     if (!leader_) {
       for (int i = 0; i < world_->model()->nsensor; ++i) {
         const char* name = mj_id2name(world_->model(), mjOBJ_SENSOR, i);
         if (name && std::string(name) == "kitchen_scale") scale_ = world_->SensorAddress("kitchen_scale");
       }
+      // The follower's side of the door study: the latch is this world's to keep.
+      if (door_scenario_) door_ = std::make_unique<sim::Door>(*world_, door_study_.door);
     }
-    describe_ = "sim: scene " + scene_path + " (seed " + std::to_string(scene.seed) + ", '" + d.role + "' alone), " +
-                (kind_ == SimOperator::kNone ? std::string("no operator")
-                                             : std::string("operator ") + (kind_ == SimOperator::kFreeMotion ? "free_motion" : "weights") +
-                                                   " of " + s.scenario + " magnitude " + std::to_string(magnitude_) + " trial " +
-                                                   std::to_string(trial_) + ", from " + FormatNumber(delay_) + " s after linking");
+    const char* names[] = {"none", "free_motion", "weights", "door"};
+    std::string op = "no operator";
+    if (kind_ == SimOperator::kDoor)
+      op = "operator door: the hand plan of " + s.scenario + " (" + std::to_string(door_study_.hand.waypoints.size()) +
+           " waypoints, " + FormatNumber(door_study_.duration) + " s)";
+    else if (kind_ != SimOperator::kNone)
+      op = std::string("operator ") + names[static_cast<int>(kind_)] + " of " + s.scenario + " magnitude " +
+           std::to_string(magnitude_) + " trial " + std::to_string(trial_);
+    if (kind_ != SimOperator::kNone) op += ", from " + FormatNumber(delay_) + " s after linking";
+    describe_ = "sim: scene " + scene_path + " (seed " + std::to_string(scene.seed) + ", '" + d.role + "' alone), " + op +
+                (door_ ? "; " + door_->Describe() : std::string());
   }
 
   ArmBackend& arm() noexcept override { return *arm_; }
@@ -122,6 +171,18 @@ class SimBackend final : public ArmProgramBackend, public LoopHooks {
     const std::string truth = leader_ ? "tau_h_true" : "tau_e_true";
     for (int j = 0; j < n; ++j) c.push_back(truth + ".J" + std::to_string(j + 1) + "[N m]");
     if (!leader_) c.push_back("scale[N]");
+    if (hand_) {
+      // The door log's names (scenarios::MakeDoorLog), world frame.
+      for (const char* x : {"x", "y", "z"}) c.push_back(std::string("hand_position.") + x + "[m]");
+      for (const char* x : {"x", "y", "z"}) c.push_back(std::string("hand_target.") + x + "[m]");
+      for (const char* x : {"x", "y", "z"}) c.push_back(std::string("hand_force.") + x + "[N]");
+      c.push_back("phase[1]");
+    }
+    if (door_) {
+      c.push_back("door_angle[rad]");
+      c.push_back("handle_angle[rad]");
+      c.push_back("latched[1]");
+    }
     return c;
   }
   void RecordExtra(const RunLoop&, double* v) const noexcept override {
@@ -130,6 +191,17 @@ class SimBackend final : public ArmProgramBackend, public LoopHooks {
     for (int j = 0; j < q_true_.size(); ++j) v[k++] = q_true_(j);
     for (int j = 0; j < truth_.size(); ++j) v[k++] = truth_(j);
     if (!leader_) v[k++] = scale_ >= 0 ? kScaleResolution * std::nearbyint(world_->data()->sensordata[scale_] / kScaleResolution) : kNaN;
+    if (hand_) {
+      for (int i = 0; i < 3; ++i) v[k++] = hand_->position()(i);
+      for (int i = 0; i < 3; ++i) v[k++] = target_.x(i);
+      for (int i = 0; i < 3; ++i) v[k++] = hand_->force()(i);
+      v[k++] = static_cast<double>(phase_);
+    }
+    if (door_) {
+      v[k++] = door_->angle();
+      v[k++] = door_->handle_angle();
+      v[k++] = door_->latched() ? 1.0 : 0.0;
+    }
   }
 
   // The operator starts once the side is fully linked (plus the configured delay), so that its
@@ -153,7 +225,12 @@ class SimBackend final : public ArmProgramBackend, public LoopHooks {
     } else if (kind_ == SimOperator::kWeights) {
       loaded_ = started_ ? scenarios::WeightLoaded(experiment_, t_op_) : 0.0;
       world_->SetPayloadFraction(weight_body_, loaded_);
+    } else if (kind_ == SimOperator::kDoor) {
+      // Until then the hand holds the plan's start: the tool where the arm stood at start-up.
+      plan_->At(t_op_, &target_, &phase_);
+      hand_->Apply(target_);
     }
+    if (door_) door_->Update();
   }
   // The truth of the cycle, as the lockstep trial records it (the state at the cycle's start
   // for the operator's torque; after the step for the arm's position).
@@ -161,6 +238,8 @@ class SimBackend final : public ArmProgramBackend, public LoopHooks {
     q_true_ = arm_->TrueQ();
     if (!leader_) {
       truth_ = -arm_->TrueContactTorque();  // what the follower pushes on its surroundings with
+    } else if (kind_ == SimOperator::kDoor) {
+      truth_ = hand_->joint_torque();  // the grasp force and wrist torque through J^T, as the door log's
     } else if (kind_ == SimOperator::kWeights) {
       ForwardKinematics(arm_->model(), *ws_, q_true_);
       PointJacobian(arm_->model(), *ws_, weight_link_, experiment_.weight_offset, &J_);
@@ -188,6 +267,14 @@ class SimBackend final : public ArmProgramBackend, public LoopHooks {
   bool started_ = false;
   double linked_at_ = -1, t0_ = 0, t_op_ = 0;
   std::string describe_;
+  // The door study (a door scenario): the leader's hand and its plan, the follower's latch.
+  bool door_scenario_ = false;
+  scenarios::DoorStudyConfig door_study_;
+  std::optional<scenarios::HandPlan> plan_;
+  std::unique_ptr<sim::OperatorHand> hand_;
+  std::unique_ptr<sim::Door> door_;
+  sim::HandTarget target_;
+  int phase_ = 0;
 };
 
 // A per-arm log (ArmProgram's CSV): its header and rows; empty cells and "nan" read as NaN.

@@ -3,9 +3,11 @@
 // file's other arm omitted, sim::SceneConfig::omit_arms), paced in real time: each cycle the
 // world steps one period, then the deadline clock waits for the next 2 ms deadline, so a step
 // that falls behind shows as the clock's lateness and overruns. Around it, what acts on the
-// arm: on the leader the operator torques of a free-motion scenario or the weights of a
-// hard-contact one (the lockstep trial's, by the same functions, seed and phase included),
-// started once the side has linked; on the follower its scene (the kitchen scale).
+// arm: on the leader the operator torques of a free-motion scenario, the weights of a
+// hard-contact one (the lockstep trial's, by the same functions, seed and phase included) or
+// the door study's operator hand following its plan (mapped through both arms as the lockstep
+// door run maps it), started once the side has linked; on the follower its scene (the kitchen
+// scale, or the door and its latch).
 //
 // Scoring: ScoreArmLogs turns the logs of a leader and (optionally) a follower process into a
 // lockstep trial's log and scores it with scenarios::Score, so the metrics are the lockstep's.

@@ -6,6 +6,7 @@
 #include <s4c/hw/arm_program.h>
 #include <s4c/hw/sim_backend.h>
 #include <s4c/scenarios/config.h>
+#include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/experiments.h>
 #include <s4c/sim/world.h>
 
@@ -15,6 +16,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 namespace s4c::hw {
@@ -50,7 +52,7 @@ std::string LoadError(const std::string& path) {
 
 TEST(Deployment, ExamplesLoad) {
   for (const char* f : {"leader_free_motion.yaml", "follower_free_motion.yaml", "leader_hard_contact.yaml",
-                        "follower_hard_contact.yaml"}) {
+                        "follower_hard_contact.yaml", "leader_door.yaml", "follower_door.yaml"}) {
     const Deployment d = LoadDeployment(Deploy(f));
     EXPECT_TRUE(fs::exists(d.arm)) << f;
     EXPECT_TRUE(fs::exists(d.parameters)) << f << ": " << d.parameters;
@@ -62,6 +64,7 @@ TEST(Deployment, ExamplesLoad) {
   EXPECT_EQ(l.sim.operator_kind, SimOperator::kFreeMotion);
   EXPECT_EQ(l.controller.architecture, "4c-DC");
   EXPECT_EQ(fs::path(l.parameters).filename(), "leader_coulomb.yaml");
+  EXPECT_EQ(LoadDeployment(Deploy("leader_door.yaml")).sim.operator_kind, SimOperator::kDoor);
 }
 
 TEST(Deployment, UnknownKeyNamesFileLineAndTheAllowedKeys) {
@@ -397,6 +400,107 @@ TEST(ArmPrograms, HardContactTransmitsTheWeightAsTheLockstep) {
   EXPECT_EQ(lockstep.faults, 0);
   EXPECT_NEAR(m.z11(1), lockstep.z11(1), 0.1 * lockstep.z11(1));
   EXPECT_NEAR(m.force_tracking_nrmse(1), lockstep.force_tracking_nrmse(1), 0.5 * lockstep.force_tracking_nrmse(1) + 1.0);
+}
+
+// A side's log: its header and rows (NaN for empty cells).
+struct SideLog {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int Column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i].rfind(name + "[", 0) == 0) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+SideLog ReadSideLog(const fs::path& dir) {
+  std::ifstream in(dir / kSideLogFile);
+  SideLog log;
+  std::string line, cell;
+  std::getline(in, line);
+  std::stringstream h(line);
+  while (std::getline(h, cell, ',')) log.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream r(line);
+    while (std::getline(r, cell, ',')) row.push_back(cell.empty() ? std::nan("") : std::strtod(cell.c_str(), nullptr));
+    row.resize(log.header.size(), std::nan(""));
+    log.rows.push_back(std::move(row));
+  }
+  return log;
+}
+
+// The leader's operator: door needs the door study's plan; a trial scenario has none.
+TEST(ArmPrograms, TheDoorOperatorNeedsADoorScenario) {
+  Deployment d = ForTest("leader_door.yaml", "");
+  d.sim.scenario = Models() + "/../scenarios/free_motion.yaml";
+  try {
+    ArmProgram program(d, MakeSimBackend);
+    ADD_FAILURE() << "a door operator with a free-motion scenario was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.operator: door needs a door scenario"), std::string::npos) << e.what();
+  }
+}
+
+// The door study split over two programs: the leader's world has the operator's hand, the
+// follower's the door. 3 s: they link within 1 s, and the hand, holding its start until then,
+// heads for the plan's first waypoint (the approach, 3 s away); the door stays latched and shut,
+// and the follower's log says so in the door's columns.
+TEST(ArmPrograms, DoorLeadersHandHeadsForTheFirstWaypointAndTheFollowerLogsTheDoor) {
+  const fs::path out = fs::temp_directory_path() / "s4c_arm_program_test" / "door";
+  fs::remove_all(out);
+  Deployment dl = ForTest("leader_door.yaml", (out / "leader").string()), df = ForTest("follower_door.yaml", (out / "follower").string());
+  dl.controller.architecture = df.controller.architecture = "4c-DC";  // the files' and the study's
+  ArmProgram leader(dl, MakeSimBackend);
+  ArmProgram follower(df, MakeSimBackend);
+  leader.SetPeer("127.0.0.1:" + std::to_string(follower.local_port()));
+  follower.SetPeer("127.0.0.1:" + std::to_string(leader.local_port()));
+  leader.Start();
+  follower.Start();
+  while (!leader.done() || !follower.done()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const ArmRunSummary l = leader.Finish(), f = follower.Finish();
+  for (const ArmRunSummary* s : {&l, &f}) {
+    EXPECT_TRUE(s->ever_linked) << s->role;
+    EXPECT_EQ(s->faulted_cycles, 0u) << s->first_fault;
+  }
+
+  // Where the plan's first waypoint puts the leader's tool, mapped as the lockstep run maps it.
+  const scenarios::DoorStudyConfig study = scenarios::LoadDoorStudy(Models() + "/../scenarios/door.yaml");
+  sim::SceneConfig scene = scenarios::LoadScene(Models() + "/" + study.scene);
+  for (auto& a : scene.arms) a.q_initial = study.settings.start;
+  sim::World both(scene);
+  const Eigen::Vector3d approach = scenarios::MapPlanToLeader(study, both).leader_targets[0];
+
+  const SideLog L = ReadSideLog(out / "leader");
+  const int op = L.Column("operator_t"), x = L.Column("hand_position.x"), xd = L.Column("hand_target.x"), phase = L.Column("phase");
+  ASSERT_GE(std::min({op, x, xd, phase}), 0);
+  auto at = [&](std::size_t k, int c) { return Eigen::Vector3d(L.rows[k][c], L.rows[k][c + 1], L.rows[k][c + 2]); };
+  std::size_t first = 0;
+  while (first < L.rows.size() && !std::isfinite(L.rows[first][op])) ++first;
+  ASSERT_LT(first + 500, L.rows.size()) << "the hand's plan ran less than 1 s";
+  // Until linked, the hand holds the tool where the arm started: the plan's start.
+  for (std::size_t k = 0; k < first; ++k) {
+    ASSERT_LT((at(k, xd) - at(0, xd)).norm(), 1e-12) << "row " << k;
+    ASSERT_EQ(L.rows[k][phase], 0.0);
+  }
+  EXPECT_LT((at(first, x) - at(0, xd)).norm(), 0.01);
+  const double start = (at(first, x) - approach).norm(), end = (at(L.rows.size() - 1, x) - approach).norm();
+  const double planned = start - (at(L.rows.size() - 1, xd) - approach).norm();
+  std::printf("hand to the approach waypoint: %.3f m at the plan's start, %.3f m after %.2f s (the plan's target %.3f m nearer)\n",
+              start, end, L.rows.back()[op], planned);
+  EXPECT_GT(start, 0.05);  // there is a way to go
+  EXPECT_GT(planned, 0.3 * start);
+  EXPECT_LT(end, start - 0.5 * planned);  // the tool followed at least half of it
+
+  const SideLog F = ReadSideLog(out / "follower");
+  const int angle = F.Column("door_angle"), handle = F.Column("handle_angle"), latched = F.Column("latched");
+  ASSERT_GE(std::min({angle, handle, latched}), 0) << "the follower's log has no door columns";
+  ASSERT_FALSE(F.rows.empty());
+  for (const auto& r : F.rows) {
+    ASSERT_EQ(r[latched], 1.0);  // the approach stays clear of the handle
+    ASSERT_LT(std::abs(r[angle]), 0.006);  // within the bolt's play (0.005 rad)
+    ASSERT_LT(std::abs(r[handle]), 0.05);
+  }
 }
 
 }  // namespace

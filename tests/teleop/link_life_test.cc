@@ -8,6 +8,7 @@
 #include <s4c/controller/teleop/arm_side.h>
 #include <s4c/controller/teleop/link_life.h>
 #include <s4c/controller/teleop/registry.h>
+#include "tests/support/alloc_guard.h"
 #include "tests/support/error_message.h"
 
 #include <gmock/gmock.h>
@@ -403,6 +404,29 @@ TEST(LinkLifeOnFakeArms, SyncRampLossAndRelinkEachStepTheTorqueByLessThanOneNewt
   p.ramp_in = p.ramp_out = 0;
   Steps abrupt = RunLife(p, &links);
   EXPECT_GT(std::max(abrupt.into[LinkState::kLinked], abrupt.into[LinkState::kHold]), 1.0);
+}
+
+// The real-time rule on every branch of the life: sync, ready, ramp (the blended law), linked,
+// hold with the coupling ramping out, and the re-link, all without an allocation.
+TEST(LinkLifeOnFakeArms, EveryStateAndTransitionAllocatesNothing) {
+  if (!testing::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  LinkPolicy p = LinkPolicy::DeploymentDefaults();
+  p.sync_pose = Home();
+  JointVector a = Home();
+  a(0) = 0.1;
+  Pair pair("4c-DC", p, {}, a, Home());
+  Swing swing(pair.leader, 4.0);
+  for (int c = 0; c < 5; ++c) pair.loop->Cycle(&swing);
+  std::array<int, 5> seen{};  // cycles in each state, either side (the leader syncs, the follower waits)
+  testing::NoAllocScope guard;
+  for (int c = 0; c < 3000; ++c) {
+    pair.link.cut = c >= 2000 && c < 2100;
+    pair.loop->Cycle(&swing);
+    for (int i = 0; i < 2; ++i) ++seen[static_cast<int>(pair.side(i).link_life().state())];
+  }
+  EXPECT_EQ(guard.allocations(), 0);
+  for (const LinkState s : {LinkState::kSync, LinkState::kReady, LinkState::kRamp, LinkState::kLinked, LinkState::kHold})
+    EXPECT_GT(seen[static_cast<int>(s)], 0) << ToString(s);
 }
 
 }  // namespace

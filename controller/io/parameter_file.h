@@ -40,6 +40,9 @@ struct ParameterFile {
   std::vector<int> independent;             ///< standard index of each base parameter's leading column
   Eigen::VectorXd pi_b, std_dev;            ///< OLS
   Eigen::VectorXd feasible_pi;              ///< full standard parameters (empty if none)
+  /// The OLS values that are not physical ("Fv4 = -0.18 on line 36, expected >= 0"; base
+  /// parameters that are one standard parameter alone), "" if none: Parameters(kOls) refuses.
+  std::string ols_nonphysical;
 
   /// The file's top-level keys. What `s4c identify` writes for people (the URDF it used, the
   /// parameter frame, the data's provenance, the validation figures) is allowed and not read.
@@ -58,13 +61,17 @@ struct ParameterFile {
   }
 
   /// The parameters as the dynamics functions take them. kOls: the equivalent standard vector
-  /// of pi_b (same torques as the OLS fit); kFeasible: the feasible full parameters.
+  /// of pi_b (same torques as the OLS fit), refused (ConfigError) if ols_nonphysical is set;
+  /// kFeasible: the feasible full parameters.
   DynamicParameters Parameters(const Regressor& regressor, Estimate estimate) const;
 };
 
-/// Reads a parameter file for `model`. Throws ConfigError naming the file and the field if a
-/// field is missing, or if the file belongs to another robot (name, joints or kinematic
-/// fingerprint differ).
+/// Reads a parameter file for `model`. Throws ConfigError "<file>:<line>: <field>: expected ...,
+/// found ..." if a field is missing, of the wrong type or not finite; if the file belongs to
+/// another robot (robot name or kinematic fingerprint differ) or another regressor (base
+/// definitions differ); if a standard deviation is negative; or if the feasible estimate is not
+/// physical: a mass <= 0, a pseudo-inertia that is not positive semidefinite (tolerance 1e-9 of
+/// its largest eigenvalue), a friction coefficient or rotor inertia < 0.
 ParameterFile LoadParameterFile(const std::string& path, const RobotModel& model);
 
 }  // namespace s4c

@@ -52,7 +52,11 @@ JointVector DriveTorqueLimits(const ArmPlant& plant, const JointVector& effort) 
   JointVector limit = plant.torque_limit;
   for (int k = 0; k < limit.size(); ++k) {
     if (limit(k) <= 0 && k < effort.size()) limit(k) = effort(k);
-    if (limit(k) <= 0) limit(k) = std::numeric_limits<double>::infinity();
+    // An unlimited drive has no physical counterpart; RobotModel refuses a controlled joint
+    // without a positive effort limit, so this is a caller passing no model limits.
+    if (!(limit(k) > 0) || !std::isfinite(limit(k)))
+      throw ConfigError("drive torque limit of joint " + std::to_string(k + 1) +
+                        ": the plant's torque_limit is 0 (use the URDF's) and the model has no positive effort limit");
   }
   return limit;
 }

@@ -60,7 +60,7 @@ struct ArmPlant {
 inline double Quantize(double x, double step) noexcept { return step > 0 ? step * std::nearbyint(x / step) : x; }
 
 /// The torque limit of each joint's drive: plant.torque_limit where it is set (> 0), else the
-/// URDF effort limit `effort` where that is set, else unlimited [N m]. Configure time.
+/// URDF effort limit `effort` [N m]. Throws ConfigError for a joint with neither. Configure time.
 JointVector DriveTorqueLimits(const ArmPlant& plant, const JointVector& effort);
 
 /// What the drives take of a commanded torque `tau`: kBadSize or kNotFinite for a torque of the

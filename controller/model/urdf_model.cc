@@ -287,23 +287,29 @@ RobotModel RobotModel::FromUrdf(const urdf::ModelInterface& urdf, const ChainSpe
         j.child_link = joint->child_link_name;
         j.lower = -std::numeric_limits<double>::infinity();
         j.upper = std::numeric_limits<double>::infinity();
-        if (joint->limits) {
-          const auto& lim = *joint->limits;
-          if (!std::isfinite(lim.effort) || !std::isfinite(lim.velocity) || lim.effort < 0 ||
-              lim.velocity < 0)
-            throw ModelError(jwhere + " <limit>: expected finite non-negative effort and velocity");
-          j.effort_limit = lim.effort;
-          j.velocity_limit = lim.velocity;
-          if (!j.continuous) {
-            if (!std::isfinite(lim.lower) || !std::isfinite(lim.upper) || lim.lower > lim.upper)
-              throw ModelError(jwhere + " <limit>: expected finite lower <= upper, found " +
-                               Num(lim.lower) + ", " + Num(lim.upper));
-            j.lower = lim.lower;
-            j.upper = lim.upper;
-          }
-        } else if (!j.continuous) {
-          throw ModelError(jwhere + ": a " + std::string(TypeName(joint->type)) +
-                           " joint needs a <limit> element");
+        // A controlled joint's limits become its supervisor's guards and its simulated drive's
+        // saturation (SupervisorConfig::FromModel, DriveTorqueLimits): a missing, zero or
+        // infinite one would leave the arm unguarded, so none has a default.
+        if (!joint->limits)
+          throw ModelError(jwhere + ": a controlled " + std::string(TypeName(joint->type)) +
+                           " joint needs a <limit> element with effort and velocity");
+        const auto& lim = *joint->limits;
+        const char* unit = b.type == JointType::kPrismatic ? " m" : " rad";
+        auto positive = [&](double v, const char* attribute, const char* what) {
+          if (!std::isfinite(v) || !(v > 0))
+            throw ModelError(jwhere + " <limit " + attribute + ">: expected a finite " + what + " > 0, found " +
+                             Num(v));
+        };
+        positive(lim.effort, "effort", b.type == JointType::kPrismatic ? "force [N]" : "torque [N m]");
+        positive(lim.velocity, "velocity", b.type == JointType::kPrismatic ? "speed [m/s]" : "speed [rad/s]");
+        j.effort_limit = lim.effort;
+        j.velocity_limit = lim.velocity;
+        if (!j.continuous) {
+          if (!std::isfinite(lim.lower) || !std::isfinite(lim.upper) || !(lim.lower < lim.upper))
+            throw ModelError(jwhere + " <limit lower upper>: expected finite lower < upper" + unit + ", found " +
+                             Num(lim.lower) + ", " + Num(lim.upper));
+          j.lower = lim.lower;
+          j.upper = lim.upper;
         }
         if (joint->dynamics) {
           if (!std::isfinite(joint->dynamics->damping) || joint->dynamics->damping < 0)

@@ -14,9 +14,13 @@ SupervisorConfig SupervisorConfig::FromModel(const RobotModel& model) {
   s.upper = model.upper_limits();
   s.velocity_limit.resize(model.dof());
   for (int k = 0; k < model.dof(); ++k) {
+    // RobotModel refuses a controlled joint without positive finite limits (urdf_model.cc); a
+    // default here would be a guard nobody chose.
     const double v = model.joints()[k].velocity_limit;
-    s.velocity_limit(k) = v > 0 ? 1.5 * v : 10.0;
-    if (!(s.torque_limit(k) > 0)) s.torque_limit(k) = 1e3;
+    if (!(v > 0) || !(s.torque_limit(k) > 0) || !std::isfinite(v) || !std::isfinite(s.torque_limit(k)))
+      throw ModelError(model.source() + ": joint '" + model.joints()[k].name +
+                       "': no positive finite effort and velocity limits for the supervisor");
+    s.velocity_limit(k) = 1.5 * v;
   }
   return s;
 }

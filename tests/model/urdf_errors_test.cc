@@ -8,6 +8,7 @@
 // refuses first, s4c's check behind it is exercised by mutating the parsed urdfdom model and
 // calling FromUrdf directly.
 
+#include <s4c/controller/io/arm_file.h>
 #include <s4c/controller/model/robot_model.h>
 
 #include <gmock/gmock.h>
@@ -318,6 +319,89 @@ TEST(UrdfErrors, RevoluteJointWithoutLimitValue) {
   EXPECT_THAT(message, HasSubstr(kSource));
   EXPECT_THAT(message, HasSubstr("joint 'j2'"));
   EXPECT_THAT(message, HasSubstr("<limit>"));
+}
+
+// A controlled joint's effort and velocity limits are its supervisor's guards and its drive's
+// saturation: zero, negative, infinite or missing ones are refused, naming the attribute.
+TEST(UrdfErrors, ControlledJointLimitsMustBePositiveAndFinite) {
+  struct Case {
+    const char* limit;
+    const char* expected;
+  };
+  for (const Case& c : {
+           Case{R"(<limit lower="-2" upper="2" effort="0" velocity="2"/>)",
+                "joint 'j2' <limit effort>: expected a finite torque [N m] > 0, found 0"},
+           Case{R"(<limit lower="-2" upper="2" effort="-5" velocity="2"/>)",
+                "joint 'j2' <limit effort>: expected a finite torque [N m] > 0, found -5"},
+           Case{R"(<limit lower="-2" upper="2" effort="40" velocity="0"/>)",
+                "joint 'j2' <limit velocity>: expected a finite speed [rad/s] > 0, found 0"},
+           Case{R"(<limit lower="-2" upper="2" effort="40" velocity="-1"/>)",
+                "joint 'j2' <limit velocity>: expected a finite speed [rad/s] > 0, found -1"},
+           Case{R"(<limit lower="1" upper="1" effort="40" velocity="2"/>)",
+                "joint 'j2' <limit lower upper>: expected finite lower < upper rad, found 1, 1"},
+           Case{R"(<limit lower="1.5" upper="-1" effort="40" velocity="2"/>)",
+                "joint 'j2' <limit lower upper>: expected finite lower < upper rad, found 1.5, -1"},
+       }) {
+    const std::string message = FromString(Urdf({{"J2_LIMIT", c.limit}}));
+    EXPECT_THAT(message, HasSubstr(kSource)) << c.limit;
+    EXPECT_THAT(message, HasSubstr(c.expected)) << c.limit;
+  }
+  // Infinite values, past urdfdom's text parser.
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(FromMutated([&](urdf::ModelInterface& m) { m.joints_.at("j1")->limits->effort = inf; }),
+              HasSubstr("joint 'j1' <limit effort>: expected a finite torque [N m] > 0, found inf"));
+  EXPECT_THAT(FromMutated([&](urdf::ModelInterface& m) { m.joints_.at("j1")->limits->velocity = inf; }),
+              HasSubstr("joint 'j1' <limit velocity>: expected a finite speed [rad/s] > 0, found inf"));
+  EXPECT_THAT(FromMutated([&](urdf::ModelInterface& m) { m.joints_.at("j1")->limits->upper = inf; }),
+              HasSubstr("joint 'j1' <limit lower upper>: expected finite lower < upper"));
+}
+
+TEST(UrdfErrors, ContinuousControlledJointNeedsEffortAndVelocity) {
+  // A continuous joint has no position limits, but its drive and guard still need the others.
+  const std::string message = FromMutated([](urdf::ModelInterface& m) {
+    m.joints_.at("j1")->type = urdf::Joint::CONTINUOUS;
+    m.joints_.at("j1")->limits.reset();
+  });
+  EXPECT_THAT(message, HasSubstr("joint 'j1': a controlled continuous joint needs a <limit> element"));
+  // With them it loads, unbounded in position.
+  std::shared_ptr<urdf::ModelInterface> parsed = ParseUrdfString(Urdf(), kSource);
+  parsed->joints_.at("j1")->type = urdf::Joint::CONTINUOUS;
+  const RobotModel model = RobotModel::FromUrdf(*parsed, Spec(), kSource);
+  EXPECT_TRUE(model.joints()[0].continuous);
+  EXPECT_EQ(model.effort_limits()(0), 60.0);
+}
+
+TEST(UrdfErrors, LimitsOfLockedJointsAreNotTheSupervisorsAndMayBeZero) {
+  // j2 locked: its limits guard nothing (no drive, no supervisor), so effort 0 is accepted.
+  ChainSpec spec = Spec();
+  spec.controlled_joints = {"j1"};
+  spec.locked_joints = {{"j2", 0.5}};
+  const RobotModel model =
+      RobotModel::FromUrdfString(Urdf({{"J2_LIMIT", R"(<limit lower="-2" upper="2" effort="0" velocity="0"/>)"}}),
+                                 spec, kSource);
+  EXPECT_EQ(model.dof(), 1);
+}
+
+TEST(UrdfErrors, ShippedWamModelsHavePositiveLimitsOnEveryControlledJoint) {
+  std::vector<std::pair<std::string, ChainSpec>> arms;
+  for (const char* arm : {"wam/leader.yaml", "wam/follower.yaml", "wam/leader_haptic.yaml"}) {
+    const ArmFile a = LoadArmFile(std::string(S4C_MODELS_DIR) + "/" + arm);
+    arms.emplace_back(a.urdf_path, a.chain);
+  }
+  // The follower with its wrist joints controlled too (the arm file locks them).
+  ChainSpec wrist = arms[1].second;
+  wrist.controlled_joints.clear();
+  wrist.locked_joints.clear();
+  arms.emplace_back(arms[1].first, wrist);
+  for (const auto& [urdf, spec] : arms) {
+    const RobotModel model = RobotModel::FromUrdfFile(urdf, spec);
+    for (int k = 0; k < model.dof(); ++k) {
+      EXPECT_GT(model.effort_limits()(k), 0.0) << urdf;
+      EXPECT_GT(model.joints()[k].velocity_limit, 0.0) << urdf;
+      EXPECT_LT(model.lower_limits()(k), model.upper_limits()(k)) << urdf;
+    }
+  }
+  EXPECT_EQ(RobotModel::FromUrdfFile(arms[3].first, arms[3].second).dof(), 7);
 }
 
 TEST(UrdfErrors, LockedJointOutsideItsLimits) {

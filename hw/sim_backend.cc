@@ -45,6 +45,11 @@ class PacedClock final : public Clock {
     const Status stepped = world_.Step();
     return Worse(stepped, rt_.Tick());
   }
+  std::string DescribeFault() const override {
+    const std::string sim = world_.DescribeFault();
+    const std::string rt = rt_.DescribeFault();
+    return sim.empty() ? rt : rt.empty() ? sim : sim + "; " + rt;
+  }
 
  private:
   sim::World& world_;

@@ -14,8 +14,9 @@ class LockstepClock final : public Clock {
   explicit LockstepClock(World& world) : world_(world) {}
   double period() const noexcept override { return world_.control_period(); }
   double now() const noexcept override { return world_.time(); }
-  /// World::Step: kFault if MuJoCo reported an unstable simulation (the arms then hold).
+  /// World::Step: kFault after a refused input or an unstable simulation (the arms then hold).
   Status Tick() noexcept override { return world_.Step(); }
+  std::string DescribeFault() const override { return world_.DescribeFault(); }
 
  private:
   World& world_;

@@ -3,6 +3,8 @@
 #include <s4c/sim/mjcf_from_urdf.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -110,6 +112,8 @@ World::World(const SceneConfig& config) : config_(config) {
       auto arm = std::unique_ptr<SimArm>(new SimArm());
       arm->name_ = setup.name;
       arm->urdf_path_ = setup.urdf_path;
+      arm->world_ = this;
+      arm->index_ = static_cast<int>(i);
       auto urdf = ParseUrdfFile(setup.urdf_path);
       RobotModel model = RobotModel::FromUrdf(*urdf, setup.chain, setup.urdf_path);
       setup.plant.Validate(model.dof(), setup.name + " plant");
@@ -207,6 +211,9 @@ World::World(const SceneConfig& config) : config_(config) {
     arm.dq_meas_.setZero(n);
     arm.cycle_ = 0;
   }
+  saved_qpos_.assign(static_cast<size_t>(std::max(model_->nq, 1)), 0.0);
+  saved_qvel_.assign(static_cast<size_t>(std::max(model_->nv, 1)), 0.0);
+  saved_act_.assign(static_cast<size_t>(std::max(model_->na, 1)), 0.0);
   efc_contact_.assign(static_cast<size_t>(std::max(model_->njmax, 1)), 0.0);
   qfrc_contact_.assign(static_cast<size_t>(std::max(model_->nv, 1)), 0.0);
 }
@@ -244,7 +251,100 @@ void World::SetPointForce(int slot, const std::string& arm_name, const std::stri
     p_B = Eigen::Map<const Eigen::Vector3d>(model_->site_pos + 3 * site) +
           Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(R) * p_L;
   }
-  point_forces_[slot] = {body, p_B, F_W};
+  int owner = -1;
+  for (size_t a = 0; a < arms_.size(); ++a)
+    if (arms_[a]->name_ == arm_name) owner = static_cast<int>(a);
+  point_forces_[slot] = {body, owner, p_B, Eigen::Vector3d::Zero()};
+  UpdatePointForce(slot, F_W);
+}
+
+void World::UpdatePointForce(int slot, const Eigen::Vector3d& F_W) noexcept {
+  if (slot < 0 || slot >= static_cast<int>(point_forces_.size())) return;
+  PointForce& f = point_forces_[slot];
+  if (F_W.allFinite()) {
+    f.F_W = F_W;
+    return;
+  }
+  f.F_W.setZero();
+  int axis = 0;
+  while (axis < 2 && std::isfinite(F_W(axis))) ++axis;
+  SimFault e;
+  e.kind = SimFault::Kind::kNonFiniteInput;
+  e.what = "point force";
+  e.arm = f.arm;
+  e.joint = -1;
+  e.slot = slot;
+  e.dof = axis;  // the force's axis (x, y, z)
+  e.value = F_W(axis);
+  Refuse(e);
+}
+
+void SimArm::SetExternalJointTorque(const JointVector& tau) noexcept {
+  if (tau.size() == dof_ && tau.allFinite()) {
+    tau_external_ = tau;
+    return;
+  }
+  int k = 0;
+  while (k < tau.size() && std::isfinite(tau(k))) ++k;
+  tau_external_.setZero(dof_);
+  SimFault e;
+  e.kind = SimFault::Kind::kNonFiniteInput;
+  e.what = tau.size() == dof_ ? "external joint torque" : "external joint torque of the wrong size";
+  e.arm = index_;
+  e.joint = k < tau.size() ? k : -1;
+  e.value = k < tau.size() ? tau(k) : static_cast<double>(tau.size());
+  if (world_) world_->Refuse(e);
+  Hold();
+}
+
+void World::Refuse(const SimFault& f) noexcept {
+  for (auto& arm : arms_) arm->Hold();
+  fault_pending_ = true;
+  if (fault_.kind != SimFault::Kind::kNone) return;  // keep the first cause
+  fault_ = f;
+  fault_.t = data_->time;
+}
+
+std::pair<int, int> World::ArmJointOf(int index, bool qpos) const noexcept {
+  for (size_t a = 0; a < arms_.size(); ++a) {
+    const std::vector<int>& adr = qpos ? arms_[a]->qpos_adr_ : arms_[a]->dof_adr_;
+    for (size_t k = 0; k < adr.size(); ++k)
+      if (adr[k] == index) return {static_cast<int>(a), static_cast<int>(k)};
+  }
+  return {-1, -1};
+}
+
+std::string World::DescribeFault() const {
+  if (fault_.kind == SimFault::Kind::kNone) return "";
+  char b[96];
+  std::string d = fault_.arm >= 0 ? arms_[fault_.arm]->name_ + " " : std::string();
+  if (fault_.kind == SimFault::Kind::kNonFiniteInput) {
+    d += fault_.what;
+    if (fault_.joint >= 0) d += " at joint " + std::to_string(fault_.joint + 1);
+    if (fault_.slot >= 0 && std::string(fault_.what) == "point force") {
+      const char* body = fault_.slot < static_cast<int>(point_forces_.size()) && point_forces_[fault_.slot].body >= 0
+                             ? mj_id2name(model_, mjOBJ_BODY, point_forces_[fault_.slot].body)
+                             : nullptr;
+      d += " (slot " + std::to_string(fault_.slot) + (body ? ", on body " + std::string(body) : "") + ", " +
+           std::string(1, "xyz"[std::clamp(fault_.dof, 0, 2)]) + " component)";
+    }
+    if (fault_.slot >= 0 && std::string(fault_.what) == "payload fraction") {
+      const char* body = mj_id2name(model_, mjOBJ_BODY, fault_.slot);
+      d += std::string(" of ") + (body ? body : "body " + std::to_string(fault_.slot));
+    }
+    std::snprintf(b, sizeof(b), " is %g, t = %.4f s", fault_.value, fault_.t);
+    d += b;
+    d += " (refused: not applied; the arms hold)";
+  } else {
+    d += "unstable simulation: MuJoCo found a ";
+    d += fault_.what;
+    if (fault_.joint >= 0) d += " at joint " + std::to_string(fault_.joint + 1);
+    else if (fault_.dof >= 0) d += " at MuJoCo index " + std::to_string(fault_.dof);
+    std::snprintf(b, sizeof(b), " in the substep from t = %.4f s", fault_.t);
+    d += b;
+    d += " (its reset undone: the world stays at its state before that substep and is no longer integrated)";
+  }
+  return d;
 }
 
 int World::SensorAddress(const std::string& name) const {
@@ -278,6 +378,16 @@ int World::PayloadId(const std::string& arm, const std::string& payload) const {
 
 void World::SetPayloadFraction(int payload_id, double fraction) noexcept {
   if (payload_id <= 0 || payload_id >= model_->nbody) return;
+  if (!std::isfinite(fraction)) {
+    SimFault e;
+    e.kind = SimFault::Kind::kNonFiniteInput;
+    e.what = "payload fraction";
+    e.arm = body_owner_[payload_id].first;
+    e.slot = payload_id;
+    e.value = fraction;
+    Refuse(e);
+    return;
+  }
   fraction = std::clamp(fraction, 0.0, 1.0);
   model_->body_mass[payload_id] = fraction * built_body_mass_[payload_id];
   for (int k = 0; k < 3; ++k) model_->body_inertia[3 * payload_id + k] = fraction * built_body_inertia_[3 * payload_id + k];
@@ -339,28 +449,77 @@ void World::AccumulateContacts(double weight) noexcept {
     for (int k = 0; k < arm->dof_; ++k) arm->tau_contact_(k) += weight * qfrc_contact_[arm->dof_adr_[k]];
 }
 
+namespace {
+
+// MuJoCo's checks (mj_checkPos, mj_checkVel in mj_step1; mj_checkAcc in mj_step2) that reset
+// mjData when they find a NaN or a value beyond mjMAXVAL.
+constexpr std::array<std::pair<int, const char*>, 3> kInstability{
+    {{mjWARN_BADQPOS, "bad qpos"}, {mjWARN_BADQVEL, "bad qvel"}, {mjWARN_BADQACC, "bad qacc"}}};
+
+}  // namespace
+
 Status World::Step() noexcept {
+  if (frozen_) {
+    // The state is the last finite one; only the clock moves, so a run ends with its record.
+    data_->time += config_.control_period;
+    for (auto& arm : arms_) arm->Sample(model_, data_);
+    return Status::kFault;
+  }
   for (auto& arm : arms_) {
     arm->tau_contact_.setZero();
     std::fill(arm->body_contact_.begin(), arm->body_contact_.end(), 0.0);
     for (int k = 0; k < arm->dof_; ++k)
       arm->tau_noise_now_(k) = arm->plant_.torque_noise(k) > 0 ? arm->plant_.torque_noise(k) * arm->normal_(arm->rng_) : 0.0;
   }
-  const int bad_before = data_->warning[mjWARN_BADQACC].number;
+  std::array<int, kInstability.size()> before{};
+  for (size_t i = 0; i < kInstability.size(); ++i) before[i] = data_->warning[kInstability[i].first].number;
   const double weight = 1.0 / substeps_;
   for (int s = 0; s < substeps_; ++s) {
+    std::copy(data_->qpos, data_->qpos + model_->nq, saved_qpos_.begin());
+    std::copy(data_->qvel, data_->qvel + model_->nv, saved_qvel_.begin());
+    std::copy(data_->act, data_->act + model_->na, saved_act_.begin());
+    saved_time_ = data_->time;
     mj_step1(model_, data_);
     ApplyPointForces();
     for (auto& arm : arms_) arm->ApplySubstep(model_, data_);
     mj_step2(model_, data_);
+    // A check that fired has reset mjData (qpos0, time 0): undo it and stop integrating.
+    int fired = -1;
+    for (size_t i = 0; i < kInstability.size() && fired < 0; ++i)
+      if (data_->warning[kInstability[i].first].number != before[i]) fired = static_cast<int>(i);
+    if (fired >= 0) {
+      const int index = data_->warning[kInstability[fired].first].lastinfo;
+      std::copy(saved_qpos_.begin(), saved_qpos_.begin() + model_->nq, data_->qpos);
+      std::copy(saved_qvel_.begin(), saved_qvel_.begin() + model_->nv, data_->qvel);
+      std::copy(saved_act_.begin(), saved_act_.begin() + model_->na, data_->act);
+      data_->time = saved_time_;
+      mju_zero(data_->qfrc_applied, model_->nv);
+      mju_zero(data_->xfrc_applied, 6 * model_->nbody);
+      mj_forward(model_, data_);
+      data_->time = saved_time_ + (substeps_ - s) * model_->opt.timestep;  // the period ends on time
+      const bool qpos = kInstability[fired].first == mjWARN_BADQPOS;
+      const auto [a, k] = ArmJointOf(index, qpos);
+      SimFault e;
+      e.kind = SimFault::Kind::kUnstable;
+      e.what = kInstability[fired].second;
+      e.arm = a;
+      e.joint = k;
+      e.dof = index;
+      Refuse(e);
+      if (fault_.kind == SimFault::Kind::kUnstable) fault_.t = saved_time_;
+      frozen_ = true;
+      fault_pending_ = false;
+      for (auto& arm : arms_) arm->Sample(model_, data_);
+      return Status::kFault;
+    }
     if (s == 0)
       for (auto& arm : arms_)
         for (int k = 0; k < arm->dof_; ++k) arm->ddq_true_(k) = data_->qacc[arm->dof_adr_[k]];
     AccumulateContacts(weight);
   }
   for (auto& arm : arms_) arm->Sample(model_, data_);
-  if (data_->warning[mjWARN_BADQACC].number != bad_before) {
-    for (auto& arm : arms_) arm->Hold();
+  if (fault_pending_) {
+    fault_pending_ = false;
     return Status::kFault;
   }
   return Status::kOk;

@@ -66,6 +66,23 @@ struct SceneConfig {
 
 class World;
 
+/// Why World::Step returned kFault: the first fault of the world (later ones are not kept).
+struct SimFault {
+  enum class Kind : std::uint8_t {
+    kNone,
+    kNonFiniteInput,  ///< a setter (external joint torque, point force, payload) got a NaN or Inf: refused
+    kUnstable,        ///< MuJoCo found a bad qpos, qvel or qacc (and reset its data; the World undid that)
+  };
+  Kind kind = Kind::kNone;
+  double t = 0.0;         ///< simulated time of the cycle (kUnstable: of the substep before MuJoCo's reset) [s]
+  const char* what = "";  ///< the seam ("external joint torque", ...) or MuJoCo's warning ("bad qacc", ...)
+  int arm = -1;           ///< index of the arm concerned, or -1
+  int joint = -1;         ///< 0-based controlled joint of that arm, or -1
+  int slot = -1;          ///< point-force slot or payload body id, or -1
+  int dof = -1;           ///< kUnstable: MuJoCo's index of the bad dof (or qpos entry), -1 if none
+  double value = 0.0;     ///< the refused value (kNonFiniteInput)
+};
+
 /// A simulated WAM behind the backend seam.
 class SimArm final : public ArmBackend {
  public:
@@ -79,8 +96,11 @@ class SimArm final : public ArmBackend {
 
   const std::string& name() const noexcept { return name_; }
   /// A torque on the joints from outside the arm, applied from the next period on (the
-  /// "operator" of the experiments, known exactly in the sim) [N m]. Real-time safe.
-  void SetExternalJointTorque(const JointVector& tau) noexcept { tau_external_ = tau; }
+  /// "operator" of the experiments, known exactly in the sim) [N m]. A torque that is not
+  /// finite (or of the wrong size) is refused: the external torque becomes zero, every arm of
+  /// the world holds and the next World::Step returns kFault (World::fault() names the joint
+  /// and the time). Real-time safe.
+  void SetExternalJointTorque(const JointVector& tau) noexcept;
   const JointVector& ExternalJointTorque() const noexcept { return tau_external_; }
   /// The nominal rigid-body model of this arm (from the URDF, gravity in the base frame as
   /// mounted in the scene). Controllers build their own copy from the same URDF and chain.
@@ -118,6 +138,8 @@ class SimArm final : public ArmBackend {
   void ApplySubstep(const mjModel* m, mjData* d) noexcept;
 
   std::string name_, urdf_path_;
+  World* world_ = nullptr;           // the owner, told of a refused input
+  int index_ = 0;                    // in the world's arms
   const mjData* mj_data_ = nullptr;  // owned by the World
   std::unique_ptr<RobotModel> model_;
   ArmPlant plant_;
@@ -146,9 +168,19 @@ class World {
   World& operator=(const World&) = delete;
 
   /// One control period: substeps of mj_step1, drive torques + plant friction, mj_step2.
-  /// Returns kFault if MuJoCo reported an unstable simulation (and resets it). Real-time safe
-  /// (MuJoCo does not allocate while stepping).
+  /// Returns kFault, with every arm holding, in the period after a setter refused a value that
+  /// is not finite (physics goes on), and from the substep in which MuJoCo found a bad qpos,
+  /// qvel or qacc: MuJoCo then resets its data to the model's reference pose and time 0, which
+  /// would teleport the arms and turn the clock back, so the World restores the state before
+  /// that substep and integrates no more (the world stays at its last finite state, the clock
+  /// advances by the period, every later Step returns kFault). fault() says which and when.
+  /// Real-time safe (MuJoCo does not allocate while stepping).
   Status Step() noexcept;
+  /// The world's first fault (kind kNone without one).
+  const SimFault& fault() const noexcept { return fault_; }
+  /// fault() in words: "leader external joint torque at joint 2 is nan, t = 1.234 s (refused;
+  /// the arms hold)", "" without a fault. Configure time (allocates).
+  std::string DescribeFault() const;
 
   double time() const noexcept { return data_->time; }
   double control_period() const noexcept { return config_.control_period; }
@@ -168,15 +200,17 @@ class World {
   void SetPointForce(int slot, const std::string& arm, const std::string& link, const Eigen::Vector3d& p_L,
                      const Eigen::Vector3d& F_W);
   void ClearPointForces() noexcept;
-  /// Changes the force of a slot set by SetPointForce [N, world frame]. Real-time safe.
-  void UpdatePointForce(int slot, const Eigen::Vector3d& F_W) noexcept {
-    if (slot >= 0 && slot < static_cast<int>(point_forces_.size())) point_forces_[slot].F_W = F_W;
-  }
+  /// Changes the force of a slot set by SetPointForce [N, world frame]. A force that is not
+  /// finite is refused (the slot's force becomes zero, the arms hold, the next Step faults; see
+  /// SetExternalJointTorque). Real-time safe.
+  void UpdatePointForce(int slot, const Eigen::Vector3d& F_W) noexcept;
   /// Id of payload `payload` of arm `arm` (a body of the scene); throws ConfigError listing the
   /// arm's payloads if there is none.
   int PayloadId(const std::string& arm, const std::string& payload) const;
   /// Sets the payload's mass to `fraction` (0..1) of the mass it was built with, inertia
-  /// scaled alike: a weight being hung on the tool. Real-time safe.
+  /// scaled alike: a weight being hung on the tool. A finite fraction outside 0..1 is clamped;
+  /// one that is not finite is refused (the payload keeps its mass, the arms hold, the next
+  /// Step faults). Real-time safe.
   void SetPayloadFraction(int payload_id, double fraction) noexcept;
   /// Index of the scene's sensor `name` into mjData::sensordata; throws ConfigError listing
   /// the sensors if there is none.
@@ -195,10 +229,23 @@ class World {
   void AccumulateContacts(double weight) noexcept;
   void ApplyPointForces() noexcept;
 
+  friend class SimArm;
+  // Latches the first fault, makes every arm hold and the next Step return kFault.
+  void Refuse(const SimFault& f) noexcept;
+  // The arm and controlled joint of MuJoCo dof `dof` (or qpos entry, with `qpos`), -1 if none.
+  std::pair<int, int> ArmJointOf(int index, bool qpos) const noexcept;
+
   struct PointForce {
     int body = -1;
+    int arm = -1;  // the arm the force acts on (for a fault's report)
     Eigen::Vector3d p_B = Eigen::Vector3d::Zero(), F_W = Eigen::Vector3d::Zero();
   };
+  SimFault fault_;
+  bool fault_pending_ = false;  // a refused input: the next Step returns kFault
+  bool frozen_ = false;         // after an instability: no more integration
+  // The state before each substep, to undo MuJoCo's reset after an instability.
+  std::vector<mjtNum> saved_qpos_, saved_qvel_, saved_act_;
+  double saved_time_ = 0.0;
   std::array<PointForce, 8> point_forces_;
   std::vector<double> built_body_mass_, built_body_inertia_;  // as compiled, for SetPayloadFraction
   std::vector<std::pair<int, int>> body_owner_;  // per MuJoCo body: (arm, index into its bodies) or (-1, -1)

@@ -8,6 +8,8 @@
 
 #include <s4c/controller/common.h>
 
+#include <string>
+
 namespace s4c {
 
 class Clock {
@@ -21,6 +23,9 @@ class Clock {
   /// failed (the simulation went unstable, a deadline was missed by more than allowed); the
   /// clock then made every arm hold. Real-time safe.
   virtual Status Tick() noexcept = 0;
+  /// What made Tick return kFault, in words (the sim: which input was refused or what went
+  /// unstable, and when), "" if nothing or unknown. Configure time (may allocate).
+  virtual std::string DescribeFault() const { return ""; }
 };
 
 }  // namespace s4c

@@ -125,6 +125,9 @@ std::string RunLoop::DescribeFirstFault() const {
     std::snprintf(b, sizeof(b), ", t = %.3f s (cycle %llu)", first_.t, static_cast<unsigned long long>(first_.cycle));
     d += b;
   }
+  // The clock knows what a time base's fault was (an input the sim refused, an instability).
+  const std::string clock = clock_.DescribeFault();
+  if (!clock.empty()) d += "; " + clock;
   const bool pair = arm_count() == 2;
   d += pair ? "; last records (t, q_" + arms_[0].name + " - q_" + arms_[1].name + " per joint):"
             : "; last records (t, q_" + arms_[0].name + " per joint):";

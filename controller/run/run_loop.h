@@ -103,7 +103,9 @@ class RunLoop {
   std::uint64_t faulted_cycles() const noexcept { return faulted_cycles_; }
   const FirstFault& first_fault() const noexcept { return first_; }
   /// "follower: velocity limit at joint 4, t = 1.440 s (cycle 720); last records (t, q_0 - q_1
-  /// per joint): ..." or "" without a fault. Configure time (allocates).
+  /// per joint): ..." or "" without a fault; with the clock's Clock::DescribeFault when it has
+  /// one ("clock: fault, t = 0.100 s (cycle 50); leader external joint torque at joint 2 is nan,
+  /// ..."). Configure time (allocates).
   std::string DescribeFirstFault() const;
   Clock& clock() noexcept { return clock_; }
   const Clock& clock() const noexcept { return clock_; }

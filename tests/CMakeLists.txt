@@ -114,3 +114,11 @@ target_compile_definitions(deployment_e2e PRIVATE S4C_MODELS_DIR="${S4C_MODELS_D
                            S4C_RELAY_BINARY="$<TARGET_FILE:s4c-relay>")
 add_dependencies(deployment_e2e s4c-arm s4c-relay)
 gtest_discover_tests(deployment_e2e DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e TIMEOUT 120)
+
+# The bad-input probes and the YAML fuzz (tests/bad_input) call the deployment and relay loaders
+# too, which live in the per-arm program's library.
+foreach(name bad_input_test yaml_fuzz_test)
+  if(TARGET ${name})
+    target_link_libraries(${name} PRIVATE s4c_arm)
+  endif()
+endforeach()

@@ -349,15 +349,25 @@ TEST(BadInput, TheProbesApplyToTheShippedFiles) {
     EXPECT_TRUE(kinds.count(k)) << "no probe of kind " << k;
 }
 
-TEST(BadInput, EveryProbeOfAFinishedAreaIsRefusedClearly) {
+// One test per kind, so that ctest runs kinds side by side.
+class BadInputKind : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BadInputKind, EveryProbeOfAFinishedAreaIsRefusedClearly) {
   const ProbeSet set = ReadProbes();
+  const std::string kind = GetParam();
   std::map<std::string, Row> active, pending;
   const std::vector<std::string> bad = RunAll(
-      set, [&](const Probe& p) { return p.needs.empty() || !set.pending.count(p.needs); }, false, &active, &pending,
-      nullptr);
-  PrintTable("bad-input probes (areas pending on other branches skipped)", active);
+      set, [&](const Probe& p) { return p.kind == kind && (p.needs.empty() || !set.pending.count(p.needs)); }, false,
+      &active, &pending, nullptr);
+  PrintTable("bad-input probes of kind " + kind + " (areas pending on other branches skipped)", active);
+  EXPECT_GT(active[kind].tried, 0);
   for (const std::string& b : bad) ADD_FAILURE() << b;
 }
+
+INSTANTIATE_TEST_SUITE_P(Kinds, BadInputKind,
+                         ::testing::Values("urdf", "arm", "plant", "scene", "scenario", "door", "params", "deploy", "relay",
+                                           "cli", "output"),
+                         [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
 int Table(int argc, char** argv) {
   std::string kind, name;

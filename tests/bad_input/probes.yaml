@@ -58,19 +58,21 @@ groups:
     generic: [xml, size]
     generic_needs: {binary bytes: open}
     probes:
-      - {name: "J1 effort {v}", replace: ['effort="63.0"', 'effort="{v}"'], values: ["0", "-1", "inf", "nan", "1e400", "abc"],
-         expect: ["wam_j1", "effort"], needs: urdf}
-      - {name: "J2 velocity {v}", replace: ['effort="84.0" velocity="2.0"', 'effort="84.0" velocity="{v}"'], values: ["0", "-2", "inf", "nan"],
-         expect: ["wam_j2", "velocity"], needs: urdf}
+      - {name: "J1 effort {v}", replace: ['effort="63.0"', 'effort="{v}"'], values: ["-1", "inf", "nan", "1e400", "abc"],
+         expect: ["wam_j1", "effort"]}
+      - {name: "J1 effort 0", replace: ['effort="63.0"', 'effort="0"'], expect: ["wam_j1", "effort"], needs: urdf}
+      - {name: "J2 velocity {v}", replace: ['effort="84.0" velocity="2.0"', 'effort="84.0" velocity="{v}"'], values: ["-2", "inf", "nan"],
+         expect: ["wam_j2", "velocity"]}
+      - {name: "J2 velocity 0", replace: ['effort="84.0" velocity="2.0"', 'effort="84.0" velocity="0"'], expect: ["wam_j2", "velocity"], needs: urdf}
       - {name: J3 limit without effort and velocity, replace: ['lower="-2.8" upper="2.8" effort="50.0" velocity="2.0"', 'lower="-2.8" upper="2.8"'],
-         expect: ["wam_j3", "effort"], needs: urdf}
+         expect: ["wam_j3", "effort"]}
       - {name: J4 lower above upper, replace: ['lower="-0.9" upper="3.141592653589793"', 'lower="3.2" upper="-0.9"'],
-         expect: ["wam_j4", "lower"], needs: urdf}
+         expect: ["wam_j4", "lower"]}
       - {name: J1 without a limit tag, replace: ['<limit lower="-2.6" upper="2.6" effort="63.0" velocity="2.0"/>', ''],
-         expect: ["wam_j1", "limit"], needs: urdf}
+         expect: ["wam_j1", "limit"]}
       - {name: "link 1 mass {v}", replace: ['<mass value="10.7677"/>', '<mass value="{v}"/>'], values: ["-10.7677", "0", "nan", "inf"],
-         expect: ["mass"], needs: urdf}
-      - {name: link 1 inertia not positive, replace: ['ixx="0.13488033"', 'ixx="-0.13488033"'], expect: ["inertia"], needs: urdf}
+         expect: ["mass"]}
+      - {name: link 1 inertia not positive, replace: ['ixx="0.13488033"', 'ixx="-0.13488033"'], expect: ["inertia"]}
       - {name: controlled joint renamed, replace: ['<joint name="wam_j2" type="revolute">', '<joint name="wam_jX" type="revolute">'],
          expect: ["wam_j2"]}
       - {name: J2 made fixed, replace: ['<joint name="wam_j2" type="revolute">', '<joint name="wam_j2" type="fixed">'], expect: ["wam_j2"]}
@@ -272,39 +274,29 @@ groups:
     file: models/ident/leader.yaml
     load: params
     generic: [yaml, size]
-    generic_needs: {empty file: params, only a comment: params, top-level list: params, top-level scalar: params,
-                    binary bytes: params, truncated to 7 bytes: params, unknown top-level key: params,
-                    duplicate first key: params, deep nesting: params}
     probes:
       - {name: "base parameter value {v}", replace: ["{name: l4y, value: -0.247673964113", "{name: l4y, value: {v}"],
          values: [.nan, .inf, -.inf, abc, "[1]"], expect: [":21: base_parameters[0].value: expected a", "found"]}
-      - {name: "feasible mass {v}", replace: ["11.4654458053", "{v}"], values: ["-11.4654458053", .nan], expect: ["feasible"], needs: params}
+      - {name: feasible mass NaN, replace: ["11.4654458053", ".nan"], expect: ["feasible"]}
+      - {name: feasible mass negative, replace: ["11.4654458053", "-11.4654458053"], expect: ["feasible"], needs: params}
       - {name: feasible inertia not positive semidefinite, replace: ["[0.281747179283,", "[-5.0,"], expect: ["feasible", "semidefinite"], needs: params}
       - {name: fingerprint of another robot, replace: ["kinematic_fingerprint: 6fb989ca9f94efa9", "kinematic_fingerprint: 0000000000000000"],
          expect: ["kinematic_fingerprint", "6fb989ca9f94efa9", "0000000000000000"]}
-      - {name: no fingerprint, drop: "kinematic_fingerprint:", expect: ["kinematic_fingerprint"], needs: params}
+      - {name: no fingerprint, drop: "kinematic_fingerprint:", expect: ["kinematic_fingerprint"]}
       - {name: a base parameter missing, drop: "{name: Fv2,", expect: ["Fv2"], needs: params}
       - {name: a base parameter twice, replace: ["  - {name: Fv2,", "  - {name: Fv3, value: 1.6, std: 0.1}\n  - {name: Fv2,"], expect: ["Fv3"], needs: params}
       - {name: a base parameter of another model, replace: ["{name: l4y,", "{name: l9q,"], expect: ["l9q"]}
       - {name: terms misspelled, replace: ["terms: viscous", "terms: viscose"], expect: ["terms", "viscose"]}
-      - {name: base parameters as a mapping, replace: ["base_parameters:\n", "base_parameters: {a: 1}\nignored:\n"], expect: ["base_parameters"], needs: params}
-      - {name: feasible of the wrong size, replace: [", 2.01965472685, 4.02989296321]", "]"], expect: ["feasible", "44"], needs: params}
-      - {name: feasible NaN, replace: ["[0.281747179283,", "[.nan,"], expect: ["feasible[0]"], needs: params}
+      - {name: base parameters as a mapping, replace: ["base_parameters:\n", "base_parameters: {a: 1}\nignored:\n"], expect: ["base_parameters"]}
+      - {name: feasible of the wrong size, replace: [", 2.01965472685, 4.02989296321]", "]"], expect: ["feasible", "44"]}
+      - {name: feasible NaN, replace: ["[0.281747179283,", "[.nan,"], expect: ["feasible[0]"]}
       - {name: viscous friction negative, replace: ["{name: Fv1, value: 2.12503474116", "{name: Fv1, value: -2.12503474116"], expect: ["Fv1"], needs: params}
-      - {name: std NaN, replace: ["std: 0.000442936363682}", "std: .nan}"], expect: ["base_parameters[0]", "std"], needs: params}
+      - {name: std NaN, replace: ["std: 0.000442936363682}", "std: .nan}"], expect: ["base_parameters[0]", "std"]}
       - {name: without the feasible estimate, drop: "feasible: [", accept: true, why: "`s4c identify --no-feasible` writes no feasible estimate"}
-  - {kind: params, file: models/ident/follower.yaml, load: params, generic: [yaml],
-     generic_needs: {empty file: params, only a comment: params, top-level list: params, top-level scalar: params, binary bytes: params,
-                     truncated to 7 bytes: params, unknown top-level key: params, duplicate first key: params, deep nesting: params}, probes: []}
-  - {kind: params, file: models/ident/leader_coulomb.yaml, load: params, generic: [yaml],
-     generic_needs: {empty file: params, only a comment: params, top-level list: params, top-level scalar: params, binary bytes: params,
-                     truncated to 7 bytes: params, unknown top-level key: params, duplicate first key: params, deep nesting: params}, probes: []}
-  - {kind: params, file: models/ident/follower_coulomb.yaml, load: params, generic: [yaml],
-     generic_needs: {empty file: params, only a comment: params, top-level list: params, top-level scalar: params, binary bytes: params,
-                     truncated to 7 bytes: params, unknown top-level key: params, duplicate first key: params, deep nesting: params}, probes: []}
-  - {kind: params, file: models/ident/leader_haptic.yaml, load: params, generic: [yaml],
-     generic_needs: {empty file: params, only a comment: params, top-level list: params, top-level scalar: params, binary bytes: params,
-                     truncated to 7 bytes: params, unknown top-level key: params, duplicate first key: params, deep nesting: params}, probes: []}
+  - {kind: params, file: models/ident/follower.yaml, load: params, generic: [yaml],, probes: []}
+  - {kind: params, file: models/ident/leader_coulomb.yaml, load: params, generic: [yaml],, probes: []}
+  - {kind: params, file: models/ident/follower_coulomb.yaml, load: params, generic: [yaml],, probes: []}
+  - {kind: params, file: models/ident/leader_haptic.yaml, load: params, generic: [yaml],, probes: []}
 
   # --- deployment and relay files -------------------------------------------------------------
   - kind: deploy
@@ -364,52 +356,58 @@ groups:
     probes:
       - {name: unknown subcommand, args: [fly], expect: ["fly"]}
       - {name: unknown flag, args: [run, --durration, "1"], expect: ["--durration"]}
-      - {name: "run --duration {v}", args: [run, --duration, "{v}", --out, "{out}"], values: [nan, "-1", inf, abc, "0"],
+      - {name: "run --duration {v}", args: [run, --duration, "{v}", --out, "{out}"], values: [abc, "0"], expect: ["--duration", "{v}"]}
+      - {name: "run --duration {v}", args: [run, --duration, "{v}", --out, "{out}"], values: [nan, "-1", inf],
          expect: ["--duration", "{v}"], needs: cli}
       - {name: run --duration of ten years, args: [run, --duration, "3.2e8", --out, "{out}"], expect: ["--duration"], needs: limits}
       - {name: "evaluate --trials {v}", args: [evaluate, scenarios/free_motion.yaml, --controllers, 2c-GC, --duration, "0.2", --trials, "{v}", --out, "{out}"],
-         values: ["-1", "0", "1.7", abc], expect: ["--trials", "{v}"], needs: cli}
+         values: ["-1", "0", "1.7", abc], expect: ["--trials", "{v}"]}
       - {name: "evaluate --duration {v}", args: [evaluate, scenarios/free_motion.yaml, --controllers, 2c-GC, --trials, "1", --duration, "{v}", --out, "{out}"],
-         values: [nan, "-1", inf, "0"], expect: ["--duration", "{v}"], needs: cli}
+         values: [nan, "-1", inf, "0"], expect: ["--duration", "{v}"]}
       - {name: evaluate an unknown controller, args: [evaluate, scenarios/free_motion.yaml, --controllers, "9c-ZZ", --out, "{out}"], expect: ["9c-ZZ"]}
       - {name: evaluate a scenario that does not exist, args: [evaluate, scenarios/nowhere.yaml, --out, "{out}"], expect: ["nowhere.yaml"]}
       - {name: evaluate an unknown implementation, args: [evaluate, scenarios/free_motion.yaml, --implementation, "magic", --out, "{out}"], expect: ["magic"]}
-      - {name: "identify --duration {v}", args: [identify, --duration, "{v}", --out, "{out}", --params-dir, "{out}/p"], values: [nan, "-5", inf, "1e9"],
+      - {name: "identify --duration {v}", args: [identify, --duration, "{v}", --out, "{out}", --params-dir, "{out}/p"], values: [nan, "-5", inf],
+         expect: ["--duration", "{v}"], timeout: 15}
+      - {name: "identify --duration {v}", args: [identify, --duration, "{v}", --out, "{out}", --params-dir, "{out}/p"], values: ["1e9"],
          expect: ["--duration", "{v}"], needs: cli, timeout: 15}
       - {name: identify --arm misspelled, args: [identify, --arm, leeder], expect: ["--arm", "leeder"]}
       - {name: identify --friction misspelled, args: [identify, --friction, "viscose", --duration, "6", --out, "{out}"], expect: ["viscose"]}
       - {name: "identify --validation {v}", args: [identify, --validation, "{v}", --duration, "6", --out, "{out}", --params-dir, "{out}/p"], values: ["-1", "1e9"],
-         expect: ["--validation"], needs: cli, timeout: 15}
-      - {name: identify --seed -1, args: [identify, --seed, "-1", --duration, "6", --out, "{out}", --params-dir, "{out}/p"], expect: ["--seed", "-1"], needs: cli, timeout: 15}
+         expect: ["--validation"], timeout: 15}
+      - {name: identify --seed -1, args: [identify, --seed, "-1", --duration, "6", --out, "{out}", --params-dir, "{out}/p"], expect: ["--seed", "-1"], timeout: 15}
       - {name: identify --source misspelled, args: [identify, --source, "truthy"], expect: ["truthy"]}
       - {name: "render --width {v}", args: [render, --width, "{v}", --out, "{out}.png"], values: ["0", "100000", abc], expect: ["--width"]}
       - {name: render an unknown camera, args: [render, --camera, "nowhere", --out, "{out}.png"], expect: ["nowhere"]}
       - {name: render --q-leader of 3, args: [render, --q-leader, "0,0,0", --out, "{out}.png"], expect: ["--q-leader", "3"]}
-      - {name: render --q-leader NaN, args: [render, --q-leader, "nan,0,0,0", --out, "{out}.png"], expect: ["--q-leader", "nan"], needs: cli}
+      - {name: render --q-leader NaN, args: [render, --q-leader, "nan,0,0,0", --out, "{out}.png"], expect: ["--q-leader", "nan"]}
       - {name: render a scene that does not exist, args: [render, --scene, "scenes/nowhere.yaml", --out, "{out}.png"], expect: ["nowhere.yaml"]}
       - {name: model info of a file that does not exist, args: [model, info, wam/nobody.yaml], expect: ["nobody.yaml"]}
       - {name: model id --q of 3, args: [model, id, wam/leader.yaml, --q, "0,0,0"], expect: ["--q", "4", "3"]}
-      - {name: "model id --q {v}", args: [model, id, wam/leader.yaml, --q, "{v}"], values: ["nan,0,0,0", "abc", "0,,0,0"], expect: ["--q"], needs: cli}
+      - {name: "model id --q {v}", args: [model, id, wam/leader.yaml, --q, "{v}"], values: ["nan,0,0,0", "abc", "0,,0,0"], expect: ["--q"]}
       - {name: model id --dq of 5, args: [model, id, wam/leader.yaml, --q, "0,0,0,0", --dq, "0,0,0,0,0"], expect: ["--dq", "4", "5"]}
       - {name: model --lock without --controlled, args: [model, info, wam/follower.urdf, --tip, wam_tool, --lock, "wam_j5=0.1"], expect: ["--lock", "--controlled"], needs: cli}
       - {name: "model --lock {v}", args: [model, info, wam/follower.urdf, --tip, wam_tool, --controlled, "wam_j1,wam_j2,wam_j3,wam_j4", --lock, "{v}"],
-         values: ["wam_j5=", "wam_j5=abc", "wam_j5", "wam_j5=nan", "=0.1"], expect: ["--lock"], needs: cli}
+         values: ["wam_j5=abc", "wam_j5", "wam_j5=nan"], expect: ["--lock"]}
+      - {name: "model --lock {v}", args: [model, info, wam/follower.urdf, --tip, wam_tool, --controlled, "wam_j1,wam_j2,wam_j3,wam_j4", --lock, "{v}"],
+         values: ["wam_j5=", "=0.1"], expect: ["--lock"], needs: cli}
       - {name: model --controlled of a joint that does not exist, args: [model, info, wam/leader.urdf, --tip, wam_tool, --controlled, "wam_j1,wam_j99"], expect: ["wam_j99"]}
       - {name: model --tip that does not exist, args: [model, info, wam/leader.urdf, --tip, "wam_nothing"], expect: ["wam_nothing"]}
       - {name: model base-params --friction misspelled, args: [model, base-params, wam/leader.yaml, --friction, "coulom"], expect: ["coulom"]}
-      - {name: "sweep --values {v}", args: [sweep, --values, "{v}", --out, "{out}"], values: ["nan", "abc", "-1,2"], expect: ["--values"], needs: cli}
+      - {name: "sweep --values {v}", args: [sweep, --values, "{v}", --out, "{out}"], values: ["nan", "abc"], expect: ["--values"]}
+      - {name: "sweep --values -1,2", args: [sweep, --values, "-1,2", --out, "{out}"], expect: ["--values"], needs: cli}
       - {name: sweep --parameter misspelled, args: [sweep, --parameter, "gain", --out, "{out}"], expect: ["gain"]}
       - {name: sweep an unknown controller, args: [sweep, --controller, "9c-ZZ", --out, "{out}"], expect: ["9c-ZZ"]}
       - {name: sweep --magnitude 7, args: [sweep, --magnitude, "7", --values, "0.5", --out, "{out}"], expect: ["--magnitude", "7"], needs: cli}
       - {name: "door --duration {v}", args: [door, --duration, "{v}", --no-render, --controllers, 2c-GC, --out, "{out}"], values: [nan, "-1", inf],
-         expect: ["--duration", "{v}"], needs: cli}
+         expect: ["--duration", "{v}"]}
       - {name: door an unknown controller, args: [door, --controllers, "9c-ZZ", --out, "{out}"], expect: ["9c-ZZ"]}
       - {name: door an unknown camera, args: [door, --camera, "nowhere", --controllers, 2c-GC, --out, "{out}"], expect: ["nowhere"], needs: open}
       - {name: door-sweep a gain above 1, args: [door-sweep, --gains, "1.5", --out, "{out}"], expect: ["1.5"]}
       - {name: door-sweep a negative stiffness, args: [door-sweep, --stiffness, "-5", --out, "{out}"], expect: ["-5"]}
       - {name: reproduce --only misspelled, args: [reproduce, --only, "evalute", --out, "{out}"], expect: ["evalute"]}
       - {name: replay a folder that does not exist, args: [replay, "{out}/nothing"], expect: ["nothing"]}
-      - {name: replay --contact-threshold NaN, args: [replay, "{out}/nothing", --contact-threshold, nan], expect: ["--contact-threshold"], needs: cli}
+      - {name: replay --contact-threshold NaN, args: [replay, "{out}/nothing", --contact-threshold, nan], expect: ["--contact-threshold"]}
       - {name: stability --sim-boundary -1, args: [stability, --sim-boundary, "-1", --out, "{out}"], expect: ["--sim-boundary"]}
       - {name: model info of an arm file, args: [model, info, wam/leader.yaml], accept: true, why: the documented way to inspect an arm}
       - {name: model id at home, args: [model, id, wam/leader.yaml, --q, "0,-2,0,3.13"], accept: true, why: gravity torques at the home pose}
@@ -421,9 +419,9 @@ groups:
   - kind: output
     timeout: 30
     probes:
-      - {name: render into a folder that is a file, args: [render, --out, "{outfile}/view.png"], expect: ["{outfile}"], needs: writers}
-      - {name: render onto a full device, args: [render, --out, /dev/full], expect: ["/dev/full"], needs: writers}
-      - {name: render into /proc, args: [render, --out, /proc/s4c_view.png], expect: ["/proc/s4c_view.png"], needs: writers}
+      - {name: render into a folder that is a file, args: [render, --out, "{outfile}/view.png"], expect: ["{outfile}"]}
+      - {name: render onto a full device, args: [render, --out, /dev/full], expect: ["/dev/full"]}
+      - {name: render into /proc, args: [render, --out, /proc/s4c_view.png], expect: ["/proc/s4c_view.png"]}
       - {name: render to an empty path, args: [render, --out, ""], expect: ["--out"], needs: writers}
       - {name: run into a folder that is a file, args: [run, --duration, "0.05", --out, "{outfile}"], expect: ["{outfile}"]}
       - {name: run into /proc, args: [run, --duration, "0.05", --out, /proc/s4c_run], expect: ["/proc/s4c_run"]}

@@ -1,6 +1,7 @@
 # The controller library, in four parts so that each program links only what it uses:
 #   s4c::core   the real-time path and the model data it needs: dynamics, estimation, teleop,
-#               the plant description, the regressor (Eigen only; no file I/O, no simulator)
+#               the plant description, the regressor (Eigen only; no simulator; the only file I/O
+#               is writing outputs: the log's writers through io/atomic_file)
 #   s4c::urdf   RobotModel from URDF files (urdfdom)
 #   s4c::ident  identification: excitation optimization, offline signal processing, estimation (NLopt)
 #   s4c::io     arm, plant and identified-parameter files (yaml-cpp)
@@ -20,6 +21,7 @@ add_library(s4c_core
   teleop/registry.cc
   run/link.cc
   run/log.cc
+  io/atomic_file.cc
   run/run_loop.cc
   run/fake_arm.cc
   ident/regressor.cc

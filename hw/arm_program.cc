@@ -2,6 +2,7 @@
 
 #include <s4c/controller/ident/regressor.h>
 #include <s4c/controller/io/arm_file.h>
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/io/parameter_file.h>
 #include <s4c/controller/teleop/registry.h>
 
@@ -360,11 +361,7 @@ ArmRunSummary ArmProgram::Finish() {
   }
   if (!deployment_.log.empty()) {
     const std::string path = (std::filesystem::path(deployment_.log) / kSummaryFile).string();
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) throw Error(path + ": cannot create the summary");
-    const std::string json = s.Json() + "\n";
-    const bool ok = std::fwrite(json.data(), 1, json.size(), f) == json.size();
-    if (std::fclose(f) != 0 || !ok) throw Error(path + ": writing the summary failed");
+    WriteFileAtomically(path, s.Json() + "\n");
   }
   return s;
 }

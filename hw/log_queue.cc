@@ -19,8 +19,12 @@ LogWriter::LogWriter(std::string path, std::vector<std::string> columns, std::si
   if (columns.empty() || columns.size() > static_cast<std::size_t>(LogRecord::kMaxValues))
     throw ConfigError(path_ + ": expected 1.." + std::to_string(LogRecord::kMaxValues) + " log columns, found " +
                       std::to_string(columns.size()));
-  file_ = std::fopen(path_.c_str(), "w");
-  if (!file_) throw ConfigError(path_ + ": cannot create the log: " + std::strerror(errno));
+  try {
+    out_ = std::make_unique<AtomicFile>(path_);
+  } catch (const Error& e) {
+    throw ConfigError(e.what());  // a log that cannot be created is a deployment's mistake
+  }
+  file_ = out_->stream();
   // A large stdio buffer: the disk sees few big writes.
   std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
   std::string header;
@@ -105,14 +109,22 @@ LogWriterReport LogWriter::Close() {
     closed_ = true;
     stop_.store(true, std::memory_order_release);
     if (thread_.joinable()) thread_.join();
-    if (std::fclose(file_) != 0 && error_ == 0) {
-      error_ = errno ? errno : EIO;
-      error_row_ = written_.load(std::memory_order_relaxed);
-    }
     file_ = nullptr;
+    std::string commit_error;
+    if (error_ == 0) {
+      try {
+        out_->Commit();
+      } catch (const Error& e) {
+        commit_error = e.what();
+      }
+    }
+    out_.reset();  // without a commit, removes the partial file
+    if (!commit_error.empty())
+      throw Error(commit_error + ": all " + std::to_string(written()) + " rows lost");
     if (error_ != 0)
       throw Error(path_ + ": writing the log failed after " + std::to_string(error_row_) + " rows: " +
-                  std::strerror(error_) + " (" + std::to_string(queue_.pushed() - error_row_) + " rows lost)");
+                  std::strerror(error_) + " (the file was not written: all " + std::to_string(queue_.pushed()) +
+                  " rows lost)");
   }
   return {written(), dropped(), refused()};
 }

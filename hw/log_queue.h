@@ -15,6 +15,7 @@
 // waits for the disk.
 
 #include <s4c/controller/common.h>
+#include <s4c/controller/io/atomic_file.h>
 
 #include <array>
 #include <atomic>
@@ -116,7 +117,8 @@ struct LogWriterReport {
 /// writer's thread inherits its creator's scheduling, and must stay an ordinary one.
 class LogWriter {
  public:
-  /// Creates `path` and writes the header (the column names, comma-separated). Throws
+  /// Creates `path`'s temporary (io/atomic_file.h: the file appears under its name only once
+  /// Close has written all of it) and writes the header (the column names, comma-separated). Throws
   /// ConfigError naming the file when it cannot be created, when there are no columns or more
   /// than LogRecord::kMaxValues, or on a capacity that is not a power of two.
   LogWriter(std::string path, std::vector<std::string> columns, std::size_t capacity = 1u << 14);
@@ -132,9 +134,10 @@ class LogWriter {
   bool Push(const double* values, int count) noexcept;
   bool Push(const LogRecord& record) noexcept;
 
-  /// Waits until every queued row is written, flushes and closes the file, stops the thread.
-  /// Throws Error naming the file and the system's reason when any write, the flush or the
-  /// close failed (a full disk is an error, not a short log). Idempotent.
+  /// Waits until every queued row is written, stops the thread, then flushes, syncs and renames
+  /// the file into place. Throws Error naming the file and the system's reason when any write,
+  /// the flush, the sync or the close failed (a full disk is an error, not a short log; the
+  /// partial file is removed). Idempotent.
   LogWriterReport Close();
 
   const std::string& path() const noexcept { return path_; }
@@ -151,7 +154,8 @@ class LogWriter {
   std::string path_;
   std::size_t columns_;
   SpscQueue<LogRecord> queue_;
-  std::FILE* file_ = nullptr;
+  std::unique_ptr<AtomicFile> out_;
+  std::FILE* file_ = nullptr;  // out_'s stream, written by the writer's thread only
   std::vector<char> line_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> written_{0}, refused_{0};

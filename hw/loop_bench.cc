@@ -15,6 +15,7 @@
 // within 2 s, and a faulted pair holds and no longer does a controller's work.
 
 #include <s4c/controller/io/arm_file.h>
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/io/parameter_file.h>
 #include <s4c/controller/ident/regressor.h>
 #include <s4c/controller/run/fake_arm.h>
@@ -229,10 +230,8 @@ int Main(int argc, char** argv) {
                 static_cast<unsigned long long>(log_report.written), static_cast<unsigned long long>(log_report.dropped));
 
   if (!json_path.empty()) {
-    std::FILE* f = std::fopen(json_path.c_str(), "w");
-    if (!f) throw ConfigError(json_path + ": cannot create the JSON summary");
-    const int n = std::fprintf(
-        f,
+    AtomicFile f(json_path);
+    f.Printf(
         "{\"program\": \"s4c-loop-bench\", \"duration\": %.9g, \"controller\": \"%s\", \"scheduling\": \"%s\", "
         "\"priority\": %d, \"memory_locked\": %s, \"cpu\": %d, \"refused\": %zu, \"controller_faulted_cycles\": %llu, "
         "\"load_average_before\": \"%s\", \"load_average_after\": \"%s\", \"cpus\": %u, \"log_dropped\": %llu, "
@@ -241,7 +240,7 @@ int Main(int argc, char** argv) {
         report.memory_locked ? "true" : "false", report.cpu, report.refused.size(),
         static_cast<unsigned long long>(faulted), load_before.c_str(), load_after.c_str(),
         std::thread::hardware_concurrency(), static_cast<unsigned long long>(log_report.dropped), s.Json().c_str());
-    if (n < 0 || std::fclose(f) != 0) throw Error(json_path + ": writing the JSON summary failed");
+    f.Commit();
   }
   return 0;
 }

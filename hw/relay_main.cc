@@ -2,6 +2,7 @@
 // docs/relay.md). Links neither MuJoCo nor OSMesa.
 
 #include <s4c/controller/io/archive.h>
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/hw/relay.h>
 
 #include <CLI/CLI.hpp>
@@ -36,16 +37,6 @@ json Settings(const ImpairmentConfig& c) {
   return json{{"delay_s", c.delay},       {"jitter_s", c.jitter},   {"loss", c.loss},
               {"duplicate", c.duplicate}, {"reorder", c.reorder},   {"reorder_delay_s", c.reorder_delay},
               {"corrupt", c.corrupt},     {"corrupt_bits", c.corrupt_bits}, {"seed", c.seed}};
-}
-
-void WriteAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f) throw ConfigError(tmp + ": cannot write");
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 void PrintDirection(const char* name, const Impairment& d, const RelaySideCounters& to) {
@@ -126,7 +117,7 @@ int Main(int argc, char** argv) {
     const std::string ports = relay.PortsLine();
     std::printf("%s\n", ports.c_str());
     std::fflush(stdout);
-    if (!ports_file.empty()) WriteAtomically(ports_file, ports + "\n");
+    if (!ports_file.empty()) WriteFileAtomically(ports_file, ports + "\n");
     relay.Run(g_stop, duration);
     PrintDirection("to_follower", relay.to_follower(), relay.follower_side());
     PrintDirection("to_leader", relay.to_leader(), relay.leader_side());
@@ -142,7 +133,7 @@ int Main(int argc, char** argv) {
                             {"counters", Counters(relay.to_leader(), relay.leader_side())}}},
              {"strangers", {{"leader_side", relay.leader_side().strangers},
                             {"follower_side", relay.follower_side().strangers}}}};
-      WriteAtomically(summary_file, j.dump(2) + "\n");
+      WriteFileAtomically(summary_file, j.dump(2) + "\n");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "s4c-relay: error: %s\n", e.what());

@@ -1,6 +1,7 @@
 #include <s4c/hw/sim_backend.h>
 
 #include <s4c/controller/io/archive.h>
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/door_study.h>
@@ -407,7 +408,7 @@ int ScoreArmLogsCommand(const std::vector<std::string>& args) {
   }
   json += ", \"max_position_error\": " + FormatNumber(m.max_position_error) + "}";
   std::printf("%s\n", json.c_str());
-  std::ofstream(args[1] + "/metrics.json") << json << "\n";
+  WriteFileAtomically(args[1] + "/metrics.json", json + "\n");
   return 0;
 }
 

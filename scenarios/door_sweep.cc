@@ -1,6 +1,7 @@
 // The operator sweep: how the hand's stiffness, damping and mass move each controller's
 // stability margin in the door task.
 
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/format.h>
@@ -241,7 +242,7 @@ std::string DoorSweepReport(const json& j, bool plot) {
 std::string WriteDoorSweepReport(const std::string& out, const DoorStudyConfig& c, const DoorSweepResult& r) {
   fs::create_directories(out);
   const json j = DoorSweepMetrics(c, r);
-  std::ofstream(fs::path(out) / "metrics.json") << j.dump(1) << "\n";
+  WriteFileAtomically((fs::path(out) / "metrics.json").string(), j.dump(1) + "\n");
   for (const auto& controller : j["controllers"]) {
     const std::string name = controller.get<std::string>();
     Log csv;
@@ -267,7 +268,7 @@ std::string WriteDoorSweepReport(const std::string& out, const DoorStudyConfig& 
     WriteCsv(csv, (fs::path(out) / ("door_sweep_" + name + ".csv")).string());
   }
   const std::string note = RunPlotScript("plot_door_sweep.py", {out});
-  std::ofstream(fs::path(out) / "report.md") << DoorSweepReport(j, note.empty());
+  WriteFileAtomically((fs::path(out) / "report.md").string(), DoorSweepReport(j, note.empty()));
   return note;
 }
 

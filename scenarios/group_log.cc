@@ -1,5 +1,6 @@
 #include <s4c/scenarios/group_log.h>
 
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/bilateral.h>
 #include <s4c/scenarios/experiments.h>
@@ -206,15 +207,16 @@ const char* Exact(double v, char (&b)[32]) {
   return b;
 }
 
-void WriteRow(std::FILE* f, double t, std::initializer_list<const Eigen::MatrixXd*> blocks, int row) {
+void WriteRow(AtomicFile* f, std::string* line, double t, std::initializer_list<const Eigen::MatrixXd*> blocks, int row) {
   char b[32];
-  std::fputs(Exact(t, b), f);
+  line->assign(Exact(t, b));
   for (const Eigen::MatrixXd* m : blocks)
     for (int j = 0; j < m->cols(); ++j) {
-      std::fputc(',', f);
-      std::fputs(Exact((*m)(row, j), b), f);
+      *line += ',';
+      *line += Exact((*m)(row, j), b);
     }
-  std::fputc('\n', f);
+  *line += '\n';
+  f->Write(*line);
 }
 
 std::string JoinNumbers(const JointVector& v) {
@@ -330,8 +332,7 @@ void WriteGroupLog(const std::string& dir, const GroupLog& g) {
   const GroupLogConfig& c = g.config;
   const fs::path d(dir);
   {
-    std::ofstream out(d / "config.txt");
-    if (!out) throw Error((d / "config.txt").string() + ": cannot write");
+    std::ostringstream out;
     out << "# A bilateral run in the paper's group's log layout, as s4c writes and reads it (docs/replay.md).\n"
         << "side = " << (c.side == Role::kLeader ? "leader" : "follower") << "\n";
     if (!c.controller.empty()) out << "controller = " << c.controller << "\n";
@@ -346,15 +347,14 @@ void WriteGroupLog(const std::string& dir, const GroupLog& g) {
     if (std::isfinite(c.force_gain)) out << "force_gain = " << FormatNumber(c.force_gain) << "\n";
     if (c.sync_pose.size()) out << "sync_pose = " << JoinNumbers(c.sync_pose) << "  # rad\n";
     if (c.sim_seed) out << "sim_seed = " << *c.sim_seed << "  # s4c: the simulated plant's seed\n";
-    if (!out) throw Error((d / "config.txt").string() + ": cannot write");
+    WriteFileAtomically((d / "config.txt").string(), out.str());
   }
   const auto write = [&](const char* name, std::initializer_list<const Eigen::MatrixXd*> blocks) {
     const std::string path = (d / name).string();
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) throw Error(path + ": cannot write");
-    for (int r = 0; r < g.rows(); ++r) WriteRow(f, g.t(r), blocks, r);
-    const bool ok = std::fclose(f) == 0;
-    if (!ok) throw Error(path + ": cannot write");
+    AtomicFile f(path);
+    std::string line;
+    for (int r = 0; r < g.rows(); ++r) WriteRow(&f, &line, g.t(r), blocks, r);
+    f.Commit();
   };
   write("kinematics.txt", {&g.desired, &g.feedback});
   write("dynamics.txt", {&g.tau_cmd, &g.tau_sum, &g.gravity, &g.model, &g.ext_own, &g.ext_other});

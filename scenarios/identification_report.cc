@@ -1,5 +1,6 @@
 #include <s4c/scenarios/identification_report.h>
 
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/run/log.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/format.h>
@@ -189,7 +190,7 @@ std::string WriteIdentificationReport(const std::string& dir, const std::vector<
                                       const std::vector<std::string>& parameter_files) {
   fs::create_directories(dir);
   const json j = IdentificationMetrics(results, parameter_files);
-  std::ofstream(fs::path(dir) / "metrics.json") << j.dump(1) << "\n";
+  WriteFileAtomically((fs::path(dir) / "metrics.json").string(), j.dump(1) + "\n");
   std::string plots_note;
   std::map<std::string, std::string> plots;
   for (const IdentificationResult& r : results) {
@@ -219,7 +220,7 @@ std::string WriteIdentificationReport(const std::string& dir, const std::vector<
     else
       plots_note = note + " (CSV written)";
   }
-  std::ofstream(fs::path(dir) / "report.md") << IdentificationReport(j, LoadPaperClaims(), plots);
+  WriteFileAtomically((fs::path(dir) / "report.md").string(), IdentificationReport(j, LoadPaperClaims(), plots));
   return plots_note;
 }
 

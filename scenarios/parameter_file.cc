@@ -1,5 +1,6 @@
 #include <s4c/scenarios/parameter_file.h>
 
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/io/yaml_fields.h>
 
 #include <yaml-cpp/yaml.h>
@@ -67,10 +68,7 @@ void WriteParameterFile(const std::string& path, const IdentificationResult& r) 
   out << YAML::EndSeq;
   out << YAML::EndMap;
   fs::create_directories(dir);
-  std::ofstream f(path);
-  if (!f) throw Error(path + ": cannot write the parameter file");
-  f << out.c_str() << "\n";
-  if (!f) throw Error(path + ": write error");
+  WriteFileAtomically(path, std::string(out.c_str()) + "\n");
 }
 
 }  // namespace s4c::scenarios

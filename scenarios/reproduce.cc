@@ -1,5 +1,6 @@
 #include <s4c/scenarios/reproduce.h>
 
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/scenarios/claims.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/door_study.h>
@@ -330,7 +331,6 @@ int Reproduce(const ReproduceOptions& o) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   md << "Wall time of this run: " << Num(wall) << " s.\n";
-  std::ofstream(root / "report.md") << md.str();
 
   json top;
   top["wall_seconds"] = wall;
@@ -339,7 +339,9 @@ int Reproduce(const ReproduceOptions& o) {
                                    std::make_pair("evaluate", &evaluate), std::make_pair("door", &door),
                                    std::make_pair("sweep", &sweep)})
     top["parts"][name] = {{"file", part->file}, {"present", !part->metrics.is_null()}, {"this_run", part->this_run}};
-  std::ofstream(root / "metrics.json") << top.dump(1) << "\n";
+  WriteFileAtomically((root / "metrics.json").string(), top.dump(1) + "\n");
+  // The report last: a run that dies before it leaves no report that looks complete.
+  WriteFileAtomically((root / "report.md").string(), md.str());
   const json& n = claims["counts"];
   say("claims: " + std::to_string(n.value("agrees", 0)) + " agree, " + std::to_string(n.value("disagrees", 0)) +
       " disagree, " + std::to_string(n.value("undecided", 0)) + " undecided, " + std::to_string(n.value("not run", 0)) +

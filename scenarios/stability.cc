@@ -1,6 +1,7 @@
 #include <s4c/scenarios/stability.h>
 
 #include <s4c/controller/ident/regressor.h>
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/io/parameter_file.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/data_paths.h>
@@ -375,8 +376,8 @@ std::string RunStabilityStudy(const StabilityOptions& o, const std::string& out,
   const char* kind_names[2] = {"free motion", "hard contact"};
   nlohmann::json json;
   std::vector<CaseResult> cases;
-  std::ofstream poles_csv((fs::path(out) / "poles_vs_cf.csv").string());
-  std::ofstream traces_csv((fs::path(out) / "sim_traces.csv").string());
+  // Each table is built in memory and written whole (atomically) once it is complete.
+  std::ostringstream poles_csv, traces_csv;
   traces_csv << "experiment,controller,estimate_low_pass,joint,t,q_l_minus_q_f\n";
   poles_csv << "experiment,controller,estimate_low_pass,cf,re,im,magnitude,frequency_hz\n";
   std::string contact_note;
@@ -461,11 +462,12 @@ std::string RunStabilityStudy(const StabilityOptions& o, const std::string& out,
       }
     }
   }
-  poles_csv.close();
+  WriteFileAtomically((fs::path(out) / "poles_vs_cf.csv").string(), poles_csv.str());
+  WriteFileAtomically((fs::path(out) / "sim_traces.csv").string(), traces_csv.str());
 
   // Mechanism: each element removed in turn, free motion, both estimate settings.
   std::vector<nlohmann::json> mechanism;
-  std::ofstream mech_csv((fs::path(out) / "mechanism.csv").string());
+  std::ostringstream mech_csv;
   mech_csv << "controller,estimate_low_pass,variant,cf_boundary,magnitude,frequency_hz,growth_rate\n";
   std::vector<std::pair<std::string, double>> damping;  // case -> added damping needed
   for (size_t ci = 0; ci < std::min<size_t>(2, o.controllers.size()); ++ci) {
@@ -492,12 +494,12 @@ std::string RunStabilityStudy(const StabilityOptions& o, const std::string& out,
                            add);
     }
   }
-  mech_csv.close();
+  WriteFileAtomically((fs::path(out) / "mechanism.csv").string(), mech_csv.str());
   say(0.8, "spectra");
 
   // Tracking-error spectra of every controller in free motion, at the scenario's settings.
   std::vector<nlohmann::json> spectra;
-  std::ofstream psd_csv((fs::path(out) / "spectra.csv").string());
+  std::ostringstream psd_csv;
   psd_csv << "controller,joint,frequency_hz,psd_rad2_per_hz\n";
   const ExperimentConfig& fe = experiments[0];
   const LoopLinearization any = LinearizeExperiment(fe, fe.controllers.empty() ? "2c-GC" : fe.controllers[0]);
@@ -522,7 +524,7 @@ std::string RunStabilityStudy(const StabilityOptions& o, const std::string& out,
       spectra.push_back(entry);
     }
   }
-  psd_csv.close();
+  WriteFileAtomically((fs::path(out) / "spectra.csv").string(), psd_csv.str());
 
   // JSON and report.
   nlohmann::json jcases = nlohmann::json::array();
@@ -563,10 +565,7 @@ std::string RunStabilityStudy(const StabilityOptions& o, const std::string& out,
   json["spectra"] = spectra;
   json["contact"] = contact_note;
   json["scenarios"] = {o.free_scenario, o.contact_scenario};
-  {
-    std::ofstream f((fs::path(out) / "stability.json").string());
-    f << json.dump(1) << '\n';
-  }
+  WriteFileAtomically((fs::path(out) / "stability.json").string(), json.dump(1) + "\n");
 
   std::ostringstream r;
   r << "# Stability of the bilateral loop: linear model and simulation\n\n"
@@ -640,10 +639,7 @@ std::string RunStabilityStudy(const StabilityOptions& o, const std::string& out,
   if (!note.empty()) r << " (" << note << ")";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   r << "\n\nMade by `s4c stability` in " << Num(wall, 3) << " s.\n";
-  {
-    std::ofstream f((fs::path(out) / "report.md").string());
-    f << r.str();
-  }
+  WriteFileAtomically((fs::path(out) / "report.md").string(), r.str());
   say(1.0, "done");
   return r.str();
 }

@@ -2,15 +2,20 @@
 
 #include <s4c/controller/common.h>
 
+#include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
+
+#include <unistd.h>
 
 namespace s4c::sim {
 
 bool VideoWriter::Available() { return std::system("command -v ffmpeg > /dev/null 2>&1") == 0; }
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
-    : path_(path), width_(width), height_(height) {
+    : path_(path), temporary_(path + ".tmp." + std::to_string(::getpid())), width_(width), height_(height) {
   if (width <= 0 || height <= 0 || width % 2 || height % 2)
     throw Error(path + ": video size " + std::to_string(width) + "x" + std::to_string(height) +
                 ": H.264 needs positive even sizes");
@@ -19,13 +24,14 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
   std::signal(SIGPIPE, SIG_IGN);
   const std::string cmd = "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " + std::to_string(width) + "x" +
                           std::to_string(height) + " -r " + std::to_string(fps) +
-                          " -i - -an -c:v libx264 -pix_fmt yuv420p -crf 23 -movflags +faststart '" + path + "'";
+                          " -i - -an -c:v libx264 -pix_fmt yuv420p -crf 23 -movflags +faststart -f mp4 '" + temporary_ + "'";
   pipe_ = popen(cmd.c_str(), "w");
   if (!pipe_) throw Error(path + ": cannot start ffmpeg");
 }
 
 VideoWriter::~VideoWriter() {
   if (pipe_) pclose(pipe_);
+  if (!done_) std::remove(temporary_.c_str());
 }
 
 void VideoWriter::Write(const Image& frame) {
@@ -42,7 +48,16 @@ void VideoWriter::Close() {
   if (!pipe_) return;
   const int status = pclose(pipe_);
   pipe_ = nullptr;
-  if (status != 0) throw Error(path_ + ": ffmpeg failed (exit status " + std::to_string(status) + ")");
+  done_ = true;
+  if (status != 0) {
+    std::remove(temporary_.c_str());
+    throw Error(path_ + ": ffmpeg failed (exit status " + std::to_string(status) + "; the video was not written)");
+  }
+  if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const int error = errno;
+    std::remove(temporary_.c_str());
+    throw Error(path_ + ": rename of " + temporary_ + " failed: " + std::strerror(error) + " (the video was not written)");
+  }
 }
 
 }  // namespace s4c::sim

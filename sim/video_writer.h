@@ -1,5 +1,7 @@
 #pragma once
-// H.264 MP4 from rendered frames, piped into ffmpeg (no temporary files). ffmpeg is optional:
+// H.264 MP4 from rendered frames, piped into ffmpeg, which writes `<path>.tmp.<pid>`; Close
+// renames it over `path` only once ffmpeg has exited cleanly, so a full disk or a killed run
+// leaves no truncated video under the final name. ffmpeg is optional:
 // Available() says whether it is on the PATH, and callers fall back to PNG key frames.
 
 #include <s4c/sim/offscreen_renderer.h>
@@ -22,15 +24,18 @@ class VideoWriter {
   VideoWriter& operator=(const VideoWriter&) = delete;
   /// Appends one frame; throws s4c::Error on a size mismatch or a broken pipe.
   void Write(const Image& frame);
-  /// Finishes the file; throws s4c::Error naming the path if ffmpeg failed. Idempotent.
+  /// Finishes the file and renames it into place; throws s4c::Error naming the path if ffmpeg
+  /// failed (e.g. the disk is full; the temporary is then removed). Idempotent. Without it, the
+  /// destructor removes the temporary.
   void Close();
   int frames() const noexcept { return frames_; }
 
  private:
-  std::string path_;
+  std::string path_, temporary_;
   int width_, height_;
   FILE* pipe_ = nullptr;
   int frames_ = 0;
+  bool done_ = false;
 };
 
 }  // namespace s4c::sim

@@ -1,25 +1,13 @@
 #include <s4c/controller/run/log.h>
 
+#include <s4c/controller/io/atomic_file.h>
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <memory>
 
 namespace s4c {
 namespace {
-
-using File = std::unique_ptr<FILE, int (*)(FILE*)>;
-
-File Open(const std::string& path) {
-  File f(std::fopen(path.c_str(), "w"), &std::fclose);
-  if (!f) throw Error(path + ": cannot write the log");
-  return f;
-}
-
-void Close(File f, const std::string& path) {
-  const bool bad = std::ferror(f.get()) != 0;
-  if (std::fclose(f.release()) != 0 || bad) throw Error(path + ": write error");
-}
 
 std::string Header(const LogChannel& c, int column) {
   const std::string unit = "[" + c.unit + "]";
@@ -107,51 +95,56 @@ Log::View Log::Values(int channel) const noexcept {
 }
 
 void WriteCsv(const Log& log, const std::string& path) {
-  File f = Open(path);
+  AtomicFile f(path);
+  std::string line;
+  char number[32];
   bool first = true;
   for (int c = 0; c < log.channel_count(); ++c)
     for (int k = 0; k < log.width(c); ++k) {
-      std::fprintf(f.get(), "%s%s", first ? "" : ",", Header(log.channel(c), k).c_str());
+      line += (first ? "" : ",") + Header(log.channel(c), k);
       first = false;
     }
-  std::fputc('\n', f.get());
+  line += '\n';
+  f.Write(line);
   for (std::size_t r = 0; r < log.rows(); ++r) {
+    line.clear();
     first = true;
     for (int c = 0; c < log.channel_count(); ++c)
       for (int k = 0; k < log.width(c); ++k) {
         const double v = log.Value(c, r, k);
-        if (!first) std::fputc(',', f.get());
-        if (!std::isnan(v)) std::fprintf(f.get(), "%.10g", v);
+        if (!first) line += ',';
+        if (!std::isnan(v)) line.append(number, static_cast<std::size_t>(std::snprintf(number, sizeof number, "%.10g", v)));
         first = false;
       }
-    std::fputc('\n', f.get());
+    line += '\n';
+    f.Write(line);
   }
-  Close(std::move(f), path);
+  f.Commit();
 }
 
 void WriteJson(const Log& log, const std::string& path) {
-  File f = Open(path);
-  std::fprintf(f.get(), "{\"rows\": %zu, \"channels\": [", log.rows());
+  AtomicFile f(path);
+  f.Printf("{\"rows\": %zu, \"channels\": [", log.rows());
   for (int c = 0; c < log.channel_count(); ++c) {
     const LogChannel& ch = log.channel(c);
-    std::fprintf(f.get(), "%s\n {\"name\": %s, \"unit\": %s, \"description\": %s, \"labels\": [", c ? "," : "",
+    f.Printf("%s\n {\"name\": %s, \"unit\": %s, \"description\": %s, \"labels\": [", c ? "," : "",
                  JsonString(ch.name).c_str(), JsonString(ch.unit).c_str(), JsonString(ch.description).c_str());
     for (std::size_t k = 0; k < ch.labels.size(); ++k)
-      std::fprintf(f.get(), "%s%s", k ? ", " : "", JsonString(ch.labels[k]).c_str());
-    std::fprintf(f.get(), "], \"values\": [");
+      f.Printf("%s%s", k ? ", " : "", JsonString(ch.labels[k]).c_str());
+    f.Printf("], \"values\": [");
     for (std::size_t r = 0; r < log.rows(); ++r) {
-      std::fprintf(f.get(), "%s[", r ? ", " : "");
+      f.Printf("%s[", r ? ", " : "");
       for (int k = 0; k < log.width(c); ++k) {
         const double v = log.Value(c, r, k);
-        if (std::isfinite(v)) std::fprintf(f.get(), "%s%.10g", k ? ", " : "", v);
-        else std::fprintf(f.get(), "%snull", k ? ", " : "");
+        if (std::isfinite(v)) f.Printf("%s%.10g", k ? ", " : "", v);
+        else f.Printf("%snull", k ? ", " : "");
       }
-      std::fputc(']', f.get());
+      f.Write("]");
     }
-    std::fprintf(f.get(), "]}");
+    f.Printf("]}");
   }
-  std::fprintf(f.get(), "\n]}\n");
-  Close(std::move(f), path);
+  f.Printf("\n]}\n");
+  f.Commit();
 }
 
 std::string DescribeChannels(const Log& log) {

@@ -88,7 +88,8 @@ class Log {
   bool reserved_ = false;
 };
 
-/// Writes the log as CSV (layout above). Throws Error naming the path if it cannot be written.
+/// Writes the log as CSV (layout above), atomically (io/atomic_file.h): complete or absent.
+/// Throws Error naming the path and the reason if it cannot be written.
 void WriteCsv(const Log& log, const std::string& path);
 /// Writes the log as JSON: {"rows": n, "channels": [{"name", "unit", "description", "labels",
 /// "values": [[row 0], [row 1], ...]}]}; unset values are null. Throws Error naming the path.

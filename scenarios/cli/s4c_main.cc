@@ -1,6 +1,7 @@
 // s4c: the command line of the testbed. `s4c --help` lists the commands; each has --help.
 
 #include <s4c/controller/io/archive.h>
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/hold_run.h>
@@ -287,13 +288,14 @@ int Identify(const std::string& scene, const IdentifyArgs& a) {
     const std::string suffix = results.back().regressor_options.coulomb ? "_coulomb" : "";
     const std::string file = (fs::path(params_dir) / (arm + suffix + ".yaml")).string();
     WriteParameterFile(file, results.back());
+    // Said at once: should the report fail later, the parameter files written are known.
+    std::printf("wrote %s\n", file.c_str());
     files.push_back(file);
   }
   const std::string note = WriteIdentificationReport(a.out, results, files);
   if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
   std::printf("Table I, validation NRMSE per joint, mean (std) %% (OLS):\n%s", TableOne(results, false).c_str());
   if (results[0].has_feasible) std::printf("feasible estimate:\n%s", TableOne(results, true).c_str());
-  for (const auto& f : files) std::printf("wrote %s\n", f.c_str());
   std::printf("wrote %s/report.md\n", a.out.c_str());
   return 0;
 }
@@ -498,8 +500,8 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
     all_ok = all_ok && ok;
     table += "| " + name + " | " + Nums(result.max_error[i] * 1e3, 3, 'f') + " | " + (ok ? "yes" : "**no**") + " |\n";
   }
-  std::ofstream(fs::path(out_dir) / "metrics.json") << metrics.dump(2) << "\n";
-  std::ofstream report(fs::path(out_dir) / "report.md");
+  WriteFileAtomically((fs::path(out_dir) / "metrics.json").string(), metrics.dump(2) + "\n");
+  std::ostringstream report;
   report << "# Lockstep hold run\n\n"
          << "Both arms of `" << scene_path << "` hold their home pose for " << result.simulated_seconds
          << " s with joint PID (the paper's Table II gains) plus gravity compensation from the nominal "
@@ -513,6 +515,7 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
          << result.faults << " faults, " << result.warnings << " MuJoCo warnings.\n\n"
          << "![start](start.png) ![end](end.png)\n\n"
          << "Logs: one CSV per arm, columns:\n\n" << DescribeChannels(logs[0].log()) << "\n";
+  WriteFileAtomically((fs::path(out_dir) / "report.md").string(), report.str());
   std::printf("wrote %s (report.md, metrics.json, %d CSV logs, start.png, end.png)\n", out_dir.c_str(),
               world.arm_count());
   std::printf("max hold error: ");

@@ -235,7 +235,8 @@ TEST(LogWriter, RefusesAFileItCannotCreate) {
     LogWriter writer("/nonexistent-dir/log.csv", {"a"});
     ADD_FAILURE() << "created a file in a missing folder";
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/nonexistent-dir/log.csv: cannot create the log: No such file or directory"));
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent-dir/log.csv: cannot create"));
+    EXPECT_THAT(e.what(), HasSubstr("No such file or directory"));
   }
   EXPECT_THROW(LogWriter(TempPath("none.csv"), {}), ConfigError);
 }

@@ -118,6 +118,7 @@ class ArmProgram::Hooks final : public LoopHooks {
     put_joints(side.tau_ext());
     put_joints(in.tau_ext);
     put(p_.clock_->last_lateness());
+    put(static_cast<double>(side.saturated_joints()));
     p_.backend_->RecordExtra(loop, &r.values[k]);
     r.count = static_cast<int>(p_.columns_.size());
     if (p_.log_) p_.log_->Push(r);
@@ -240,6 +241,9 @@ ArmProgram::ArmProgram(const Deployment& d, const ArmBackendFactory& backend) : 
   joints("tau_ext", "N m");
   joints("peer_tau_ext", "N m");
   columns_.push_back("lateness[s]");
+  // Bit j set: the supervisor clamped joint j+1's torque at its limit this cycle (exact in a
+  // double up to 2^53, far past kMaxDof bits).
+  columns_.push_back("saturated[1]");
   for (const std::string& c : backend_->ExtraColumns()) columns_.push_back(c);
   if (static_cast<int>(columns_.size()) > LogRecord::kMaxValues)
     throw ConfigError(d.file + ": the side's log has " + std::to_string(columns_.size()) + " columns, more than a log record's " +

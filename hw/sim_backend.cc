@@ -349,7 +349,14 @@ scenarios::TrialLog ArmLogsToTrial(const scenarios::ExperimentConfig& config, co
   Log& log = out.log;
   const int c_t = log.Index("t"), c_ql = log.Index("q_l"), c_qf = log.Index("q_f"), c_dql = log.Index("dq_l"),
             c_dqf = log.Index("dq_f"), c_h = log.Index("tau_h_hat"), c_e = log.Index("tau_e_hat"), c_ht = log.Index("tau_h_true"),
-            c_et = log.Index("tau_e_true"), c_s = log.Index("scale");
+            c_et = log.Index("tau_e_true"), c_s = log.Index("scale"), c_sat_l = log.Index("sat_l"),
+            c_sat_f = log.Index("sat_f");
+  // A side's `saturated` bit mask as the trial log's 0/1 flags (unknown without the column).
+  JointVector flags;
+  const auto saturated = [&](const Csv& c, std::size_t row, int channel) {
+    SaturationFlags(static_cast<std::uint32_t>(c.At(row, c.Column("saturated"))), n, &flags);
+    log.Set(channel, flags);
+  };
   const int l_t = L.Column("t"), l_status = L.Column("status");
   std::size_t f = 0;
   for (std::size_t k : rows) {
@@ -360,6 +367,7 @@ scenarios::TrialLog ArmLogsToTrial(const scenarios::ExperimentConfig& config, co
     log.Set(c_h, -Joints(L, k, "tau_ext", n));
     log.Set(c_ht, Joints(L, k, "tau_h_true", n));
     if (L.At(k, l_status) == static_cast<double>(Status::kFault)) ++out.faults;
+    saturated(L, k, c_sat_l);
     if (F) {
       // The follower's first row that had the leader's message of this time (or a newer one).
       const int f_peer_t = F->Column("peer_t");
@@ -372,6 +380,7 @@ scenarios::TrialLog ArmLogsToTrial(const scenarios::ExperimentConfig& config, co
       log.Set(c_et, Joints(*F, f, "tau_e_true", n));
       log.Set(c_s, F->At(f, F->Column("scale")));
       if (F->At(f, F->Column("status")) == static_cast<double>(Status::kFault)) ++out.faults;
+      saturated(*F, f, c_sat_f);
     } else {
       log.Set(c_qf, Joints(L, k, "peer_q", n));
       log.Set(c_dqf, Eigen::VectorXd::Constant(n, kNaN));
@@ -392,6 +401,7 @@ int ScoreArmLogsCommand(const std::vector<std::string>& args) {
   const scenarios::ExperimentConfig config = scenarios::LoadExperiment(scenarios::ModelPath(args[0]));
   const scenarios::TrialLog trial = ArmLogsToTrial(config, args[1], args.size() > 2 ? args[2] : "");
   const scenarios::TrialMetrics m = scenarios::Score(config, trial);
+  const bool F_given = args.size() > 2;  // without the follower's log its saturation is unknown
   auto vec = [](const JointVector& v) {
     std::string s = "[";
     for (int j = 0; j < v.size(); ++j) s += (j ? ", " : "") + (std::isfinite(v(j)) ? FormatNumber(v(j)) : std::string("null"));
@@ -406,7 +416,12 @@ int ScoreArmLogsCommand(const std::vector<std::string>& args) {
     json += ", \"force_tracking_nrmse\": " + vec(m.force_tracking_nrmse) + ", \"z11\": " + vec(m.z11) +
             ", \"group_z11\": " + vec(m.group_z11) + ", \"scale_mean_newton\": " + FormatNumber(m.scale_mean_newton);
   }
-  json += ", \"max_position_error\": " + FormatNumber(m.max_position_error) + "}";
+  json += ", \"max_position_error\": " + FormatNumber(m.max_position_error);
+  json += ", \"saturation\": {\"leader\": {\"fraction\": " + vec(m.saturation[0].fraction) + ", \"seconds\": " +
+          vec(m.saturation[0].seconds) + "}";
+  if (F_given) json += ", \"follower\": {\"fraction\": " + vec(m.saturation[1].fraction) + ", \"seconds\": " +
+                       vec(m.saturation[1].seconds) + "}";
+  json += "}}";
   std::printf("%s\n", json.c_str());
   WriteFileAtomically(args[1] + "/metrics.json", json + "\n");
   return 0;

@@ -1,5 +1,6 @@
 // The door study over every controller: logs, metrics.json, and report.md rendered from it.
 
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/format.h>
@@ -117,6 +118,8 @@ json DoorStudyMetrics(const DoorStudyConfig& c, const DoorStudyResult& r) {
     jm["body_contact"] = body >= kBodyContactMinTime;
     jm["faults"] = m.faults;
     if (!m.fault_description.empty()) jm["fault_description"] = m.fault_description;
+    jm["saturation"] = SaturationJson(m.saturation[0].fraction, m.saturation[0].seconds, m.saturation[1].fraction,
+                                      m.saturation[1].seconds);
     jm["trial_csv"] = "trials/" + m.controller + ".csv";
   }
   // The lowest J2/J4 mean of each ranked table, over the runs without a fault.
@@ -152,6 +155,14 @@ std::string DoorOutcomeMarkdown(const json& j) {
   }
   md << "\n" << (all_open ? "The door opens under every controller." : "**The door does not open under every controller.**")
      << "\n\n";
+  std::string saturated;
+  for (const auto& c : controllers) {
+    const std::string joints = SaturatedJoints(j["controllers"][c].value("saturation", json::object()), kSaturationReportFraction);
+    if (!joints.empty()) saturated += "- " + c + ": " + joints + "\n";
+  }
+  if (!saturated.empty())
+    md << "Torque at the supervisor's limit for more than " << Num(100 * kSaturationReportFraction)
+       << " % of the run (the drive's effort limit; the law is not what runs there):\n\n" << saturated << "\n";
   return md.str();
 }
 
@@ -228,9 +239,9 @@ std::string DoorReport(const json& j, const PaperClaims& paper, bool plots) {
 std::string WriteDoorReport(const std::string& out, const DoorStudyConfig& c, const DoorStudyResult& r) {
   fs::create_directories(out);
   const json j = DoorStudyMetrics(c, r);
-  std::ofstream(fs::path(out) / "metrics.json") << j.dump(1) << "\n";
+  WriteFileAtomically((fs::path(out) / "metrics.json").string(), j.dump(1) + "\n");
   const std::string note = RunPlotScript("plot_door.py", {out});
-  std::ofstream(fs::path(out) / "report.md") << DoorReport(j, LoadPaperClaims(), note.empty());
+  WriteFileAtomically((fs::path(out) / "report.md").string(), DoorReport(j, LoadPaperClaims(), note.empty()));
   return note;
 }
 

@@ -14,6 +14,9 @@ DoorMetrics ScoreDoor(const DoorStudyConfig& config, const DoorLog& log) {
   m.faults = log.faults;
   m.fault_description = log.fault_description;
   const Log& L = log.log;
+  const double cycle = L.rows() > 1 ? L.Value(L.Index("t"), 1) - L.Value(L.Index("t"), 0) : 0.002;
+  m.saturation[0] = Saturation(L.Values("sat_l"), cycle);
+  m.saturation[1] = Saturation(L.Values("sat_f"), cycle);
   const Eigen::VectorXd t = L.Values("t").col(0), door_angle = L.Values("door_angle").col(0),
                         latched = L.Values("latched").col(0), hand_power = L.Values("hand_power").col(0);
   const Eigen::MatrixXd contacts = L.Values("contact"), hand_force = L.Values("hand_force"), q_l = L.Values("q_l"),

@@ -182,6 +182,8 @@ struct DoorMetrics {
   double contact_time_any = 0;   ///< [s]
   int faults = 0;
   std::string fault_description;
+  /// Torque saturation per joint over the whole run: [0] the leader, [1] the follower.
+  SaturationTime saturation[2];
   bool opened() const { return std::isfinite(time_to_open); }
 };
 

@@ -175,6 +175,8 @@ Log MakeDoorLog(std::size_t rows) {
   log.AddColumns("hand_target", "m", {"x", "y", "z"}, "where the hand pulls it (world frame)");
   log.AddScalar("phase", "1", "index of the waypoint being approached or held");
   log.AddScalar("hand_power", "W", "power of the operator on the hand, F . v + M . w");
+  log.AddJoints("sat_l", "1", 4, "1 where the leader's supervisor clamped the joint's torque at its limit this cycle");
+  log.AddJoints("sat_f", "1", 4, "1 where the follower's supervisor clamped the joint's torque at its limit this cycle");
   log.Reserve(rows);
   return log;
 }
@@ -201,7 +203,7 @@ class DoorHooks final : public LoopHooks {
     const Log& L = log.log;
     for (const char* name : {"t", "q_l", "q_f", "tau_h_hat", "tau_e_hat", "tau_h_true", "tau_e_true", "door_angle",
                              "handle_angle", "latched", "contact", "hand_force", "hand_position", "hand_target", "phase",
-                             "hand_power", "hand_torque"})
+                             "hand_power", "hand_torque", "sat_l", "sat_f"})
       ch_.push_back(L.Index(name));
   }
 
@@ -247,6 +249,10 @@ class DoorHooks final : public LoopHooks {
     L.Set(ch_[14], static_cast<double>(phase_));
     L.Set(ch_[15], hand_.power());
     L.Set(ch_[16], hand_.torque());
+    SaturationFlags(system_.leader().saturated_joints(), system_.leader().dof(), &flags_);
+    L.Set(ch_[17], flags_);
+    SaturationFlags(system_.follower().saturated_joints(), system_.follower().dof(), &flags_);
+    L.Set(ch_[18], flags_);
     if (!renderer_ || error_) return;
     try {
       if (!approached_ && t_ >= plan_.ArrivalTime(0)) approached_ = true, KeyFrame("approach");
@@ -296,6 +302,7 @@ class DoorHooks final : public LoopHooks {
   sim::SimArm& follower_;
   std::vector<BodyPart> parts_;
   std::vector<int> ch_;
+  JointVector flags_;
   double t_ = 0;
   sim::HandTarget target_;
   int phase_ = 0;

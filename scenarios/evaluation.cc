@@ -1,5 +1,6 @@
 #include <s4c/scenarios/evaluation.h>
 
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/run/log.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/format.h>
@@ -142,6 +143,8 @@ json EvaluationMetrics(const EvaluationResult& r) {
       jt["passive"] = Passive(t);
       jt["min_energy"] = t.min_energy;
       jt["max_position_error"] = t.max_position_error;
+      jt["saturation"] = SaturationJson(t.saturation[0].fraction, t.saturation[0].seconds, t.saturation[1].fraction,
+                                        t.saturation[1].seconds);
       if (!t.fault_description.empty()) jt["fault_description"] = t.fault_description;
       jt["csv"] = "trials/" + ex.name + "/" + t.controller + "_m" + std::to_string(t.magnitude) + "_t" +
                   std::to_string(t.trial) + ".csv";
@@ -196,14 +199,37 @@ std::string EvaluationReport(const json& j, const PaperClaims& paper, bool plots
     md << " N m/rad; protocol " << s.value("protocol", "project") << ", implementation " << s.value("implementation", "paper")
        << " (ff at the " << s.value("feedforward_at", "other") << " arm's state, estimate from the "
        << s.value("estimate_from", "reported") << " torque, output low-pass " << Num(JsonDouble(s, "output_low_pass"))
-       << " rad/s, gravity " << s.value("gravity", "identified") << ").\n\n| controller | trials with a fault |\n|---|---|\n";
+       << " rad/s, gravity " << s.value("gravity", "identified") << ").\n\n| controller | trials with a fault | "
+       << "trials with a joint's torque saturated > " << Num(100 * kSaturationReportFraction) << " % of the trial |\n|---|---|---|\n";
+    std::string saturation_lines;
     for (const auto& c : controllers) {
-      int n = 0, f = 0;
-      for (const auto& t : e["trials"])
-        if (t.value("controller", "") == c) ++n, f += t.value("faults", 0) > 0;
-      md << "| " << c << " | " << f << " of " << n << " |\n";
+      int n = 0, f = 0, saturated = 0;
+      std::string worst;
+      double worst_fraction = 0;
+      for (const auto& t : e["trials"]) {
+        if (t.value("controller", "") != c) continue;
+        ++n, f += t.value("faults", 0) > 0;
+        const json& sat = t.value("saturation", json::object());
+        if (SaturatedJoints(sat, kSaturationReportFraction).empty()) continue;
+        ++saturated;
+        double most = 0;
+        for (const char* arm : {"leader", "follower"})
+          if (sat.contains(arm))
+            for (const auto& x : sat[arm]["fraction"]) most = std::max(most, JsonDouble(x));
+        if (most > worst_fraction) {
+          worst_fraction = most;
+          worst = "magnitude " + std::to_string(t.value("magnitude", 0)) + ", trial " + std::to_string(t.value("trial", 0)) +
+                  ": " + SaturatedJoints(sat, kSaturationReportFraction);
+        }
+      }
+      md << "| " << c << " | " << f << " of " << n << " | " << saturated << " of " << n << " |\n";
+      if (!worst.empty()) saturation_lines += "- torque saturation of " + c + ", longest (" + worst + ")\n";
     }
     md << "\n";
+    if (!saturation_lines.empty())
+      md << "Torque at the supervisor's limit (the drive's effort limit; the law is not what runs there), share of "
+            "the trial:\n\n"
+         << saturation_lines << "\n";
     if (!free_motion) {
       // The scale as the group read it, at the start and at the end of each trial, per weight.
       const json weights = s.value("weights", json::array());
@@ -301,9 +327,9 @@ std::string EvaluationReport(const json& j, const PaperClaims& paper, bool plots
 std::string WriteEvaluationReport(const std::string& out, const EvaluationResult& r) {
   fs::create_directories(out);
   const json j = EvaluationMetrics(r);
-  std::ofstream(fs::path(out) / "metrics.json") << j.dump(1) << "\n";
+  WriteFileAtomically((fs::path(out) / "metrics.json").string(), j.dump(1) + "\n");
   const std::string note = RunPlotScript("plot_evaluation.py", {(fs::path(out) / "metrics.json").string(), out});
-  std::ofstream(fs::path(out) / "report.md") << EvaluationReport(j, LoadPaperClaims(), note.empty());
+  WriteFileAtomically((fs::path(out) / "report.md").string(), EvaluationReport(j, LoadPaperClaims(), note.empty()));
   return note;
 }
 
@@ -441,10 +467,10 @@ std::string WriteSweepReport(const std::string& out, const ExperimentConfig& e, 
     if (!all.is_object() || !all.contains("sweeps")) all = json();
   }
   all["sweeps"][parameter] = s;
-  std::ofstream(metrics_file) << all.dump(1) << "\n";
+  WriteFileAtomically(metrics_file, all.dump(1) + "\n");
   const bool plot = RunPlotScript("plot_sweep.py", {base + ".csv", base + ".png"}).empty();
   const std::string md = SweepReport(s, plot);
-  std::ofstream(base + ".md") << md;
+  WriteFileAtomically(base + ".md", md);
   return md;
 }
 

@@ -143,7 +143,8 @@ struct TrialLog {
 
 /// The channels of a trial log: t, q_l, q_f, dq_l, dq_f (true), tau_h_hat, tau_e_hat (the
 /// estimates: minus the leader's, the follower's), tau_h_true, tau_e_true, scale (the kitchen
-/// scale's reading, 0.1 g resolution [N]); `dof` joints, room for `rows` cycles.
+/// scale's reading, 0.1 g resolution [N]), sat_l, sat_f (1 where the side's supervisor clamped
+/// the joint's torque); `dof` joints, room for `rows` cycles.
 Log MakeTrialLog(int dof, std::size_t rows);
 
 /// Per-joint metrics of one trial.
@@ -174,6 +175,8 @@ struct TrialMetrics {
   double max_position_error = 0;   ///< max |q_l - q_f| over the trial [rad]
   int faults = 0;
   std::string fault_description;   ///< the first fault, with the last records before it
+  /// Torque saturation per joint over the whole trial: [0] the leader, [1] the follower.
+  SaturationTime saturation[2];
   /// Stable: no fault and the arms stayed together (max |q_l - q_f| < 0.5 rad).
   bool stable() const { return faults == 0 && max_position_error < 0.5; }
 };

@@ -1,5 +1,6 @@
 #include <s4c/scenarios/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -50,6 +51,39 @@ double JsonDouble(const nlohmann::json& j, const std::string& key) {
 
 double JsonDouble(const nlohmann::json& j, size_t index) {
   return j.is_array() && index < j.size() ? JsonDouble(j[index]) : std::numeric_limits<double>::quiet_NaN();
+}
+
+nlohmann::json SaturationJson(const Eigen::Ref<const Eigen::VectorXd>& leader_fraction,
+                              const Eigen::Ref<const Eigen::VectorXd>& leader_seconds,
+                              const Eigen::Ref<const Eigen::VectorXd>& follower_fraction,
+                              const Eigen::Ref<const Eigen::VectorXd>& follower_seconds) {
+  nlohmann::json j = nlohmann::json::object();
+  if (leader_fraction.size()) j["leader"] = {{"fraction", JsonArray(leader_fraction)}, {"seconds", JsonArray(leader_seconds)}};
+  if (follower_fraction.size())
+    j["follower"] = {{"fraction", JsonArray(follower_fraction)}, {"seconds", JsonArray(follower_seconds)}};
+  return j;
+}
+
+std::string SaturatedJoints(const nlohmann::json& saturation, double fraction) {
+  struct Entry {
+    std::string arm;
+    size_t joint;
+    double fraction, seconds;
+  };
+  std::vector<Entry> above;
+  for (const char* arm : {"leader", "follower"}) {
+    if (!saturation.is_object() || !saturation.contains(arm)) continue;
+    const nlohmann::json& a = saturation[arm];
+    const nlohmann::json& f = a.value("fraction", nlohmann::json::array());
+    for (size_t k = 0; k < f.size(); ++k)
+      if (JsonDouble(f, k) > fraction) above.push_back({arm, k, JsonDouble(f, k), JsonDouble(a["seconds"], k)});
+  }
+  std::stable_sort(above.begin(), above.end(), [](const Entry& a, const Entry& b) { return a.fraction > b.fraction; });
+  std::string s;
+  for (const Entry& e : above)
+    s += (s.empty() ? "" : ", ") + e.arm + " J" + std::to_string(e.joint + 1) + " " + Num(100 * e.fraction, 3) + " % (" +
+         Num(e.seconds, 3) + " s)";
+  return s;
 }
 
 }  // namespace s4c::scenarios

@@ -26,6 +26,15 @@ nlohmann::json JsonArray(const Eigen::Ref<const Eigen::VectorXd>& v);
 nlohmann::json JsonArray(const std::vector<double>& v);
 /// A number from metrics.json: NaN for null, a missing key or a non-number.
 double JsonDouble(const nlohmann::json& j);
+/// metrics.json's torque saturation of a run: {"leader": {"fraction": [per joint, 0..1],
+/// "seconds": [...]}, "follower": {...}}; an arm whose `fraction` is empty is left out.
+nlohmann::json SaturationJson(const Eigen::Ref<const Eigen::VectorXd>& leader_fraction,
+                              const Eigen::Ref<const Eigen::VectorXd>& leader_seconds,
+                              const Eigen::Ref<const Eigen::VectorXd>& follower_fraction,
+                              const Eigen::Ref<const Eigen::VectorXd>& follower_seconds);
+/// The joints of a SaturationJson saturated for more than `fraction` of the run, worst first:
+/// "follower J2 93 % (7.44 s), leader J4 2.1 % (0.17 s)"; "" when none is.
+std::string SaturatedJoints(const nlohmann::json& saturation, double fraction);
 /// j[key] as a number, NaN when j has no such key.
 double JsonDouble(const nlohmann::json& j, const std::string& key);
 /// j[index] as a number, NaN when out of range.

@@ -1,10 +1,12 @@
 #include <s4c/scenarios/replay.h>
 
 #include <s4c/controller/estimation/filters.h>
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/scenarios/bilateral.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/format.h>
 #include <s4c/scenarios/scenario_fields.h>
+#include <s4c/scenarios/scoring.h>
 
 #include <algorithm>
 #include <chrono>
@@ -30,7 +32,7 @@ class ReplayHooks final : public LoopHooks {
       : world_(world), ghost_(world.arm("leader")), player_(player), log_(log), contact_(contact), trace_(trace),
         ch_{trace.Index("t"), trace.Index("q_f_log"), trace.Index("q_f_sim"), trace.Index("ext_f_log"),
             trace.Index("ext_f_sim"), trace.Index("ext_l_log"), trace.Index("q_l_log"), trace.Index("compared"),
-            trace.Index("contact")} {}
+            trace.Index("contact"), trace.Index("sat_f")} {}
 
   void BeforeCycle(const RunLoop&) override {
     mjData* d = world_.data();
@@ -59,6 +61,9 @@ class ReplayHooks final : public LoopHooks {
       }
       trace_.Set(ch_[7], heard ? 1.0 : 0.0);
       trace_.Set(ch_[8], contact_[r] ? 1.0 : 0.0);
+      const Controller& follower = *loop.arm(1).controller;
+      SaturationFlags(follower.saturated_joints(), follower.dof(), &flags_);
+      trace_.Set(ch_[9], flags_);
     }
     player_.Advance();
   }
@@ -70,7 +75,8 @@ class ReplayHooks final : public LoopHooks {
   const GroupLog& log_;
   const std::vector<char>& contact_;
   Log& trace_;
-  std::array<int, 9> ch_;
+  std::array<int, 10> ch_;
+  JointVector flags_;
 };
 
 Log MakeReplayTrace(int n, std::size_t rows) {
@@ -84,6 +90,7 @@ Log MakeReplayTrace(int n, std::size_t rows) {
   log.AddJoints("q_l_log", "rad", n, "leader q as logged (played to the simulated follower)");
   log.AddScalar("compared", "1", "1: the simulated follower had been heard (the row is compared)");
   log.AddScalar("contact", "1", "1: the row lies in a contact segment (rule in report.md)");
+  log.AddJoints("sat_f", "1", n, "1 where the simulated follower's supervisor clamped the joint's torque at its limit");
   log.Reserve(rows);
   return log;
 }
@@ -312,6 +319,9 @@ json ReplayMetrics(const ReplayResult& r) {
   j["contact"] = ErrorsJson(r.contact);
   j["faults"] = r.faults;
   j["fault"] = r.fault_description;
+  // Only the follower is simulated; the logged leader's saturation is not known.
+  const SaturationTime sat = Saturation(r.trace.Values("sat_f"), 1.0 / r.log.config.rate);
+  j["saturation"] = SaturationJson(Eigen::VectorXd(), Eigen::VectorXd(), sat.fraction, sat.seconds);
   j["notes"] = r.notes;
   j["wall_s"] = r.wall_seconds;
   return j;
@@ -322,7 +332,7 @@ std::string WriteReplayReport(const std::string& out, const ReplayResult& r) {
   const fs::path d(out);
   WriteCsv(r.trace, (d / "replay.csv").string());
   const json m = ReplayMetrics(r);
-  std::ofstream(d / "metrics.json") << m.dump(2) << "\n";
+  WriteFileAtomically((d / "metrics.json").string(), m.dump(2) + "\n");
   const std::string note = RunPlotScript("plot_replay.py", {(d / "replay.csv").string(), (d / "replay.png").string()});
   const int n = r.log.config.dof;
   std::ostringstream md;
@@ -377,8 +387,12 @@ std::string WriteReplayReport(const std::string& out, const ReplayResult& r) {
     md << "![replay](replay.png)\n\n";
   else
     md << "(No figure: " << note << ")\n\n";
+  const std::string saturated = SaturatedJoints(m["saturation"], kSaturationReportFraction);
+  if (!saturated.empty())
+    md << "Torque of the simulated follower at the supervisor's limit for more than " << Num(100 * kSaturationReportFraction)
+       << " % of the replay: " << saturated << ".\n\n";
   md << "Trace `replay.csv`, columns:\n\n" << DescribeChannels(r.trace) << "\n";
-  std::ofstream(d / "report.md") << md.str();
+  WriteFileAtomically((d / "report.md").string(), md.str());
   return note;
 }
 

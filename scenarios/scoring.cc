@@ -115,6 +115,19 @@ double WelchP(const std::vector<double>& a_values, const std::vector<double>& b_
   return 2.0 * boost::math::cdf(boost::math::complement(student, std::fabs(t)));
 }
 
+SaturationTime Saturation(const Columns& flags, double dt) {
+  // Counted, not summed in seconds: a trial saturated throughout is a fraction of exactly 1.
+  Eigen::VectorXd cycles = Eigen::VectorXd::Zero(flags.cols());
+  for (Eigen::Index k = 0; k < flags.rows(); ++k)
+    for (Eigen::Index j = 0; j < flags.cols(); ++j)
+      if (flags(k, j) > 0.5) cycles(j) += 1;
+  SaturationTime s;
+  s.seconds = dt * cycles;
+  s.fraction = flags.rows() > 0 ? Eigen::VectorXd(cycles / static_cast<double>(flags.rows()))
+                                : Eigen::VectorXd(Eigen::VectorXd::Zero(flags.cols()));
+  return s;
+}
+
 TrialMetrics Score(const ExperimentConfig& config, const TrialLog& trial) {
   TrialMetrics m;
   const Log& L = trial.log;
@@ -127,6 +140,8 @@ TrialMetrics Score(const ExperimentConfig& config, const TrialLog& trial) {
   auto after = [](const Eigen::MatrixXd& x, Eigen::Index begin) { return x.bottomRows(x.rows() - begin); };
   m.faults = trial.faults;
   m.fault_description = trial.fault_description;  // the run loop's first fault, with the records before it
+  m.saturation[0] = Saturation(L.Values("sat_l"), 0.002);
+  m.saturation[1] = Saturation(L.Values("sat_f"), 0.002);
   m.estimation_nrmse_leader = EstimationNrmse(after(tau_h_hat, from), after(tau_h_true, from));
   m.estimation_nrmse_follower = EstimationNrmse(after(tau_e_hat, from), after(tau_e_true, from));
   double energy = 0;

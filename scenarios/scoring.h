@@ -32,6 +32,19 @@ constexpr double kSignificance = 0.05;
 /// A teleoperator is passive while the energy it has absorbed stays above -kPassivityTolerance [J].
 constexpr double kPassivityTolerance = 0.05;
 
+/// A joint whose torque the supervisor clamped at its limit for more than this fraction of a
+/// trial gets a line in the trial's report (a run pinned at its torque limit is not the law
+/// being evaluated; 1 % of an 8 s trial is 0.16 s, past a transient's few cycles).
+constexpr double kSaturationReportFraction = 0.01;
+
+/// How long each joint's torque was saturated (the supervisor's kLimit), from a log's 0/1
+/// flags, one row per cycle of `dt` [s]. Unset (NaN) rows count as not saturated.
+struct SaturationTime {
+  Eigen::VectorXd fraction;  ///< of the rows, 0..1 (0 without rows)
+  Eigen::VectorXd seconds;   ///< saturated rows x dt [s]
+};
+SaturationTime Saturation(const Columns& flags, double dt);
+
 /// RMS per column: sqrt(mean over rows of x^2). NaN per column without rows.
 Eigen::VectorXd Rms(const Columns& x);
 

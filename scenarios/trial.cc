@@ -67,6 +67,8 @@ Log MakeTrialLog(int n, std::size_t rows) {
   log.AddJoints("tau_h_true", "N m", n, "operator torque (free motion: the applied torque; hard contact: J^T of the weight)");
   log.AddJoints("tau_e_true", "N m", n, "environment torque (minus the contact torques on the follower)");
   log.AddScalar("scale", "N", "kitchen-scale reading, 0.1 g resolution (hard contact; 0 otherwise)");
+  log.AddJoints("sat_l", "1", n, "1 where the leader's supervisor clamped the joint's torque at its limit this cycle");
+  log.AddJoints("sat_f", "1", n, "1 where the follower's supervisor clamped the joint's torque at its limit this cycle");
   log.Reserve(rows);
   return log;
 }
@@ -96,7 +98,7 @@ class TrialHooks final : public LoopHooks {
         weight_body_(contact_ ? world.PayloadId("leader", "weight") : -1),
         channels_{log.Index("t"), log.Index("q_l"), log.Index("q_f"), log.Index("dq_l"), log.Index("dq_f"),
                   log.Index("tau_h_hat"), log.Index("tau_e_hat"), log.Index("tau_h_true"), log.Index("tau_e_true"),
-                  log.Index("scale")} {
+                  log.Index("scale"), log.Index("sat_l"), log.Index("sat_f")} {
     human_.setZero(lm_.dof());
   }
 
@@ -134,6 +136,10 @@ class TrialHooks final : public LoopHooks {
     }
     // The follower pushes on its surroundings with minus the contact torque it receives.
     log_.Set(c[8], -follower_.TrueContactTorque());
+    SaturationFlags(system_.leader().saturated_joints(), lm_.dof(), &flags_);
+    log_.Set(c[10], flags_);
+    SaturationFlags(system_.follower().saturated_joints(), system_.follower().dof(), &flags_);
+    log_.Set(c[11], flags_);
   }
 
  private:
@@ -149,8 +155,8 @@ class TrialHooks final : public LoopHooks {
   bool contact_;
   double weight_;
   int weight_link_, scale_, weight_body_;
-  std::array<int, 10> channels_;
-  JointVector human_, q_l_;
+  std::array<int, 12> channels_;
+  JointVector human_, q_l_, flags_;
   Jacobian J_;
   double t_ = 0, loaded_ = 1;
 };

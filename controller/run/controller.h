@@ -32,6 +32,10 @@ class Controller {
   /// The latched fault (Fault::kNone while running) and the joint it concerns (-1: none).
   virtual Fault fault() const noexcept = 0;
   virtual int fault_joint() const noexcept { return -1; }
+  /// The joints whose torque this cycle's Update clamped at the arm's torque limit (the
+  /// supervisor's kLimit): bit i for joint i; 0 for a controller that does not say. For logs
+  /// and the reports' saturation time. Real-time safe.
+  virtual std::uint32_t saturated_joints() const noexcept { return 0; }
   /// This cycle's external-torque estimate [N m] in the sign convention of
   /// estimation/external_torque.h (what the arm exerts on its surroundings), or null when the
   /// controller estimates none. For logs and scoring; the other side gets it in the message.

@@ -160,6 +160,7 @@ class ArmSide final : public Controller {
   int dof() const noexcept override { return model_.dof(); }
   Fault fault() const noexcept override { return supervisor_.fault(); }
   int fault_joint() const noexcept override { return supervisor_.fault_joint(); }
+  std::uint32_t saturated_joints() const noexcept override { return supervisor_.saturated(); }
   const JointVector* external_torque() const noexcept override { return &estimator_.tau_ext(); }
 
   const ArmSideConfig& config() const noexcept { return config_; }

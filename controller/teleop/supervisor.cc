@@ -80,10 +80,12 @@ void SafetySupervisor::Trip(Fault f, int joint) noexcept {
 void SafetySupervisor::Reset() noexcept {
   fault_ = Fault::kNone;
   fault_joint_ = -1;
+  saturated_ = 0;
 }
 
 Status SafetySupervisor::CheckState(const ArmState& s) noexcept {
   const int n = static_cast<int>(config_.torque_limit.size());
+  saturated_ = 0;  // a new cycle: nothing clamped yet
   if (s.q.size() != n || s.dq.size() != n || s.tau_cmd.size() != n) {
     Trip(Fault::kNonFiniteInput);
     return Status::kFault;
@@ -105,6 +107,7 @@ Status SafetySupervisor::CheckState(const ArmState& s) noexcept {
 
 Status SafetySupervisor::CheckTorque(JointVector* tau) noexcept {
   const int n = static_cast<int>(config_.torque_limit.size());
+  saturated_ = 0;
   if (tau->size() != n) {
     Trip(Fault::kNonFiniteOutput);
     tau->setZero(n);
@@ -115,6 +118,8 @@ Status SafetySupervisor::CheckTorque(JointVector* tau) noexcept {
     tau->setZero();
     return Status::kFault;
   }
+  for (int i = 0; i < n; ++i)
+    if (std::fabs((*tau)(i)) > config_.torque_limit(i)) saturated_ |= std::uint32_t{1} << i;
   return Saturate(tau, config_.torque_limit);
 }
 

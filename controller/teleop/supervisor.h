@@ -34,6 +34,13 @@ struct SupervisorConfig {
   void FillFrom(const SupervisorConfig& defaults);
 };
 
+/// `flags` = 1 at each joint whose bit is set in `mask` (SafetySupervisor::saturated), else 0;
+/// `dof` entries. For logging the saturation as a joint channel. Real-time safe.
+inline void SaturationFlags(std::uint32_t mask, int dof, JointVector* flags) noexcept {
+  flags->resize(dof);
+  for (int i = 0; i < dof; ++i) (*flags)(i) = (mask >> i) & 1u ? 1.0 : 0.0;
+}
+
 /// kArmFault: the backend reports the arm faulted or holding (ArmState::status).
 enum class Fault : std::uint8_t { kNone, kNonFiniteInput, kNonFiniteOutput, kPositionLimit, kVelocityLimit, kLinkLost, kArmFault };
 
@@ -49,6 +56,10 @@ class SafetySupervisor {
   /// Checks and saturates the torque in place; kFault (latched) if not finite, kLimit if
   /// saturated. While faulted the torque is zeroed. Real-time safe.
   Status CheckTorque(JointVector* tau) noexcept;
+  /// The joints whose torque the last CheckTorque clamped at torque_limit: bit i for joint i
+  /// (0 before it ran this cycle, after a fault, or after CheckState started a new cycle). The
+  /// reports' saturation time is made from it. Real-time safe.
+  std::uint32_t saturated() const noexcept { return saturated_; }
   /// Latches an external fault (e.g. the link is lost). Real-time safe.
   void Trip(Fault f, int joint = -1) noexcept;
   bool faulted() const noexcept { return fault_ != Fault::kNone; }
@@ -61,6 +72,8 @@ class SafetySupervisor {
   SupervisorConfig config_;
   Fault fault_ = Fault::kNone;
   int fault_joint_ = -1;
+  std::uint32_t saturated_ = 0;
+  static_assert(kMaxDof <= 32, "saturated() holds one bit per joint");
 };
 
 }  // namespace s4c

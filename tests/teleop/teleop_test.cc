@@ -205,6 +205,31 @@ TEST(Supervisor, FaultsOnNanAndLimitsAndSaturates) {
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { c.Validate(2); }), HasSubstr("torque_limit[1]"));
 }
 
+TEST(Supervisor, SaysWhichJointsItClampedThisCycle) {
+  SupervisorConfig c;
+  c.torque_limit = JointVector::Constant(3, 10.0);
+  c.lower = JointVector::Constant(3, -1.0);
+  c.upper = JointVector::Constant(3, 1.0);
+  c.velocity_limit = JointVector::Constant(3, 2.0);
+  SafetySupervisor s(c, 3);
+  const ArmState st = ArmState::Zero(3);
+  JointVector tau(3), flags;
+  EXPECT_EQ(s.CheckState(st), Status::kOk);
+  tau << 25.0, -3.0, -10.5;
+  EXPECT_EQ(s.CheckTorque(&tau), Status::kLimit);
+  EXPECT_EQ(s.saturated(), 0b101u);
+  SaturationFlags(s.saturated(), 3, &flags);
+  EXPECT_EQ(flags, (JointVector(3) << 1.0, 0.0, 1.0).finished());
+  EXPECT_EQ(s.CheckState(st), Status::kOk);
+  EXPECT_EQ(s.saturated(), 0u) << "a new cycle clears the flags";
+  tau << 10.0, -9.0, 0.0;  // at the limit is not beyond it
+  EXPECT_EQ(s.CheckTorque(&tau), Status::kOk);
+  EXPECT_EQ(s.saturated(), 0u);
+  tau << 25.0, 0.0, std::nan("");
+  EXPECT_EQ(s.CheckTorque(&tau), Status::kFault);
+  EXPECT_EQ(s.saturated(), 0u) << "a faulted cycle commands nothing, so nothing is saturated";
+}
+
 // --- architectures and the bilateral system ------------------------------------------------
 
 TEST(Architecture, NamesRoundTripAndUnknownNamesAreListed) {

@@ -2,6 +2,7 @@
 
 #include <s4c/controller/ident/regressor.h>
 #include <s4c/controller/io/arm_file.h>
+#include <s4c/controller/io/atomic_file.h>
 #include <s4c/controller/io/parameter_file.h>
 #include <s4c/controller/teleop/registry.h>
 
@@ -117,6 +118,7 @@ class ArmProgram::Hooks final : public LoopHooks {
     put_joints(side.tau_ext());
     put_joints(in.tau_ext);
     put(p_.clock_->last_lateness());
+    put(static_cast<double>(side.saturated_joints()));
     p_.backend_->RecordExtra(loop, &r.values[k]);
     r.count = static_cast<int>(p_.columns_.size());
     if (p_.log_) p_.log_->Push(r);
@@ -239,6 +241,9 @@ ArmProgram::ArmProgram(const Deployment& d, const ArmBackendFactory& backend) : 
   joints("tau_ext", "N m");
   joints("peer_tau_ext", "N m");
   columns_.push_back("lateness[s]");
+  // Bit j set: the supervisor clamped joint j+1's torque at its limit this cycle (exact in a
+  // double up to 2^53, far past kMaxDof bits).
+  columns_.push_back("saturated[1]");
   for (const std::string& c : backend_->ExtraColumns()) columns_.push_back(c);
   if (static_cast<int>(columns_.size()) > LogRecord::kMaxValues)
     throw ConfigError(d.file + ": the side's log has " + std::to_string(columns_.size()) + " columns, more than a log record's " +
@@ -360,11 +365,7 @@ ArmRunSummary ArmProgram::Finish() {
   }
   if (!deployment_.log.empty()) {
     const std::string path = (std::filesystem::path(deployment_.log) / kSummaryFile).string();
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) throw Error(path + ": cannot create the summary");
-    const std::string json = s.Json() + "\n";
-    const bool ok = std::fwrite(json.data(), 1, json.size(), f) == json.size();
-    if (std::fclose(f) != 0 || !ok) throw Error(path + ": writing the summary failed");
+    WriteFileAtomically(path, s.Json() + "\n");
   }
   return s;
 }

@@ -161,6 +161,7 @@ struct DoorLog {
 /// a trial log), door_angle, handle_angle, latched (1 while the bolt is out), contact (normal
 /// force on the follower per body part: upper_arm, forearm, end_effector, base), hand_force,
 /// hand_position, hand_target (world frame), phase (waypoint index), hand_power (F . v).
+/// Room for `rows` rows, spilling (Log::ReserveSpilling): its owner calls Spill between cycles.
 Log MakeDoorLog(std::size_t rows);
 
 struct DoorMetrics {

@@ -175,7 +175,7 @@ Log MakeDoorLog(std::size_t rows) {
   log.AddColumns("hand_target", "m", {"x", "y", "z"}, "where the hand pulls it (world frame)");
   log.AddScalar("phase", "1", "index of the waypoint being approached or held");
   log.AddScalar("hand_power", "W", "power of the operator on the hand, F . v + M . w");
-  log.Reserve(rows);
+  log.ReserveSpilling(rows);
   return log;
 }
 
@@ -328,6 +328,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   log.door = door.Describe();
   const std::size_t cycles = static_cast<std::size_t>(std::lround(config.duration / world.control_period()));
   log.log = MakeDoorLog(cycles);  // preallocated: the loop allocates only when it renders
+  // The log keeps one chunk in memory; the loop below spills it between cycles.
   DoorHooks hooks(config, world, door, system, plan, hand, log);
   if (!render.out_dir.empty()) {
     fs::create_directories(render.out_dir);
@@ -339,6 +340,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   for (std::size_t c = 0; c < cycles; ++c) {
     system.Cycle(&hooks);
     hooks.Rethrow();
+    log.log.Spill();
     if (progress && (c + 1) % every == 0) progress(static_cast<double>(c + 1) / cycles);
     // What follows a fault or a separation is not the controller's behaviour any more.
     if (stop_when_unstable && (system.loop().faulted_cycles() > 0 ||

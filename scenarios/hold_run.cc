@@ -11,7 +11,7 @@ HoldLog::HoldLog(int dof, std::size_t capacity) {
   dq_true_ = log_.AddJoints("dq_true", "rad/s", dof, "true joint velocities");
   tau_applied_ = log_.AddJoints("tau_applied", "N m", dof, "torque the drives applied (saturated, quantized, noise)");
   tau_contact_ = log_.AddJoints("tau_contact_true", "N m", dof, "joint torques of all contact forces on the arm");
-  log_.Reserve(capacity);
+  log_.ReserveSpilling(capacity);
 }
 
 void HoldLog::Record(const RunLoop& loop, int i, const sim::SimArm& arm) noexcept {
@@ -76,6 +76,8 @@ HoldRunResult RunHold(sim::World& world, double duration, std::vector<HoldLog>* 
   const auto start = std::chrono::steady_clock::now();
   for (long c = 0; c < cycles; ++c) {
     controllers.Cycle(logs);
+    if (logs)
+      for (HoldLog& log : *logs) log.Spill();
     for (int i = 0; i < world.arm_count(); ++i)
       result.max_error[i] = result.max_error[i].cwiseMax((world.arm(i).TrueQ() - q_ref[i]).cwiseAbs());
     if (progress && (c + 1) % per_second == 0) progress(static_cast<double>(c + 1) / cycles);

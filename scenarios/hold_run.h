@@ -16,12 +16,16 @@
 namespace s4c::scenarios {
 
 /// Per arm of a hold run: the loop's arm channels plus the sim's truth (q_true, dq_true,
-/// tau_applied, tau_contact_true), one row per cycle.
+/// tau_applied, tau_contact_true), one row per cycle. The log spills to a temporary file in
+/// chunks (Log::ReserveSpilling), so its memory does not grow with `capacity`.
 class HoldLog {
  public:
   HoldLog(int dof, std::size_t capacity);
   /// Records arm `i` of `loop` (a SimArm) into a new row. Real-time safe.
   void Record(const RunLoop& loop, int i, const sim::SimArm& arm) noexcept;
+  /// Between cycles: writes a full chunk to the spill file (Log::Spill; throws Error on a write
+  /// failure).
+  void Spill() { log_.Spill(); }
   const Log& log() const noexcept { return log_; }
 
  private:
@@ -59,7 +63,7 @@ struct HoldRunResult {
 };
 
 /// Runs HoldControllers for `duration` seconds, recording every cycle into `logs` (one per arm,
-/// sized by the caller, or null). `progress(fraction)` is called about every simulated second.
+/// sized by the caller, or null) and spilling them between cycles. `progress(fraction)` is called about every simulated second.
 HoldRunResult RunHold(sim::World& world, double duration, std::vector<HoldLog>* logs,
                       const std::function<void(double)>& progress = {});
 

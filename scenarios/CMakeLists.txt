@@ -5,6 +5,7 @@ add_library(s4c_scenarios
   config.cc
   data_paths.cc
   hold_run.cc
+  memory.cc
   identification.cc
   identification_report.cc
   parameter_file.cc

@@ -4,6 +4,7 @@
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/hold_run.h>
+#include <s4c/scenarios/memory.h>
 #include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/evaluation.h>
 #include <s4c/scenarios/format.h>
@@ -29,6 +30,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -761,6 +763,11 @@ int main(int argc, char** argv) {
     if (replay->parsed()) return Replay(ro, replay_out);
     if (render->parsed()) return Render(render_args, render_out, q_leader, q_follower);
     if (run->parsed()) return Run(run_args, duration, run_out);
+  } catch (const std::bad_alloc&) {
+    std::string command = "s4c";
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+    std::fprintf(stderr, "s4c: error: %s\n", OutOfMemoryMessage("running `" + command + "`").c_str());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "s4c: error: %s\n", e.what());
     return 2;

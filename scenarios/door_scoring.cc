@@ -1,7 +1,7 @@
 // Scoring of a door run: per-phase tracking and estimation (the primitives of scoring.h over
 // the samples of each phase), task outcome. Reads the log (which may be spilled to disk) chunk by
-// chunk: what it holds grows only with the rows of the phase metrics' two channels, 64 bytes a
-// row for 4 joints (about 58 MB for the rows of a 30-minute run).
+// chunk: what it holds grows only with the rows of the phase metrics' two channels and their
+// difference, 96 bytes a row for 4 joints (about 86 MB for a 30-minute run).
 
 #include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/scoring.h>

@@ -186,6 +186,8 @@ long long Log::BlockOffset(std::size_t chunk, int c) const noexcept {
   return static_cast<long long>((chunk * width + offset_[c]) * chunk_rows_ * sizeof(double));
 }
 
+// The cache makes even the const readers unsafe to call from two threads at once; every reader
+// of a log today runs after the loop, on the thread that ran it.
 const double* Log::CachedBlock(int c, std::size_t chunk) const {
   if (cached_chunk_[c] != chunk) {
     cache_[c].resize(chunk_rows_ * channels_[c].labels.size());

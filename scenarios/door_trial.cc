@@ -177,7 +177,7 @@ Log MakeDoorLog(std::size_t rows) {
   log.AddScalar("hand_power", "W", "power of the operator on the hand, F . v + M . w");
   log.AddJoints("sat_l", "1", 4, "1 where the leader's supervisor clamped the joint's torque at its limit this cycle");
   log.AddJoints("sat_f", "1", 4, "1 where the follower's supervisor clamped the joint's torque at its limit this cycle");
-  log.Reserve(rows);
+  log.ReserveSpilling(rows);
   return log;
 }
 
@@ -335,6 +335,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   log.door = door.Describe();
   const std::size_t cycles = static_cast<std::size_t>(std::lround(config.duration / world.control_period()));
   log.log = MakeDoorLog(cycles);  // preallocated: the loop allocates only when it renders
+  // The log keeps one chunk in memory; the loop below spills it between cycles.
   DoorHooks hooks(config, world, door, system, plan, hand, log);
   if (!render.out_dir.empty()) {
     fs::create_directories(render.out_dir);
@@ -346,6 +347,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   for (std::size_t c = 0; c < cycles; ++c) {
     system.Cycle(&hooks);
     hooks.Rethrow();
+    log.log.Spill();
     if (progress && (c + 1) % every == 0) progress(static_cast<double>(c + 1) / cycles);
     // What follows a fault or a separation is not the controller's behaviour any more.
     if (stop_when_unstable && (system.loop().faulted_cycles() > 0 ||

@@ -35,7 +35,9 @@ long double Whole(const YAML::Node& n, const Where& w, long double min, long dou
   }
   if (!std::isfinite(v) || v != std::floor(v) || v < min)
     throw ConfigError(w.Text() + ": " + expected + ", found " + Describe(n));
-  if (v > max) throw ConfigError(w.Text() + ": expected at most " + std::to_string(static_cast<double>(max)) + ", found " + Describe(n));
+  if (v > max)
+    throw ConfigError(w.Text() + ": expected a whole number <= " + std::to_string(static_cast<unsigned long long>(max)) +
+                      ", found " + Describe(n));
   return v;
 }
 

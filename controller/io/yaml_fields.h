@@ -11,8 +11,12 @@
 
 namespace s4c::yaml {
 
-/// Parses `path`; throws ConfigError "<path>: cannot read the <what>" or "<path>:<line>: not valid
-/// YAML: ...".
+/// Refuses a file larger than limits::kMaxInputFileBytes: ConfigError "<path>: the <what> is N
+/// bytes; expected at most M". For any input file read whole (YAML, URDF).
+void CheckInputSize(const std::string& path, const std::string& what);
+/// Parses `path`; throws ConfigError "<path>: cannot read the <what>", "<path>:<line>: not valid
+/// YAML: ...", "<path>:<line>: <key path>: duplicate key (first on line N); expected each key
+/// once" (at any depth), or CheckInputSize's.
 YAML::Node LoadFile(const std::string& path, const std::string& what);
 /// LoadFile, and a mapping at the top: throws ConfigError "<path>: file not found" or
 /// "<path>: expected a mapping at the top level".

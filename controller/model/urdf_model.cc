@@ -3,6 +3,7 @@
 
 #include <s4c/controller/model/robot_model.h>
 
+#include <s4c/controller/limits.h>
 #include <s4c/controller/model/skew.h>
 
 #include <console_bridge/console.h>
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
@@ -132,6 +134,11 @@ std::shared_ptr<urdf::ModelInterface> ParseUrdfString(const std::string& xml,
 std::shared_ptr<urdf::ModelInterface> ParseUrdfFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ModelError(path + ": cannot open the URDF file");
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > limits::kMaxInputFileBytes)  // read whole, then parsed into a DOM many times its size
+    throw ModelError(path + ": the URDF file is " + std::to_string(bytes) + " bytes; expected at most " +
+                     std::to_string(limits::kMaxInputFileBytes));
   std::ostringstream text;
   text << in.rdbuf();
   return ParseUrdfString(text.str(), path);
@@ -181,8 +188,8 @@ RobotModel RobotModel::FromUrdf(const urdf::ModelInterface& urdf, const ChainSpe
   // Controlled joints, in path order.
   std::vector<std::string> controlled = spec.controlled_joints;
   if (controlled.empty()) {
-    for (const auto& j : path)
-      if (Movable(j->type)) controlled.push_back(j->name);
+    for (const auto& j : path)  // a joint the spec locks stays locked
+      if (Movable(j->type) && !spec.locked_joints.count(j->name)) controlled.push_back(j->name);
   }
   std::map<std::string, int> body_of_joint;
   {

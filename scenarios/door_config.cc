@@ -6,6 +6,7 @@
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/controller/io/archive.h>
+#include <s4c/controller/limits.h>
 #include <s4c/sim/offscreen_renderer.h>
 #include <s4c/sim/video_writer.h>
 
@@ -16,14 +17,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <tuple>
 
 namespace s4c::scenarios {
 
 namespace fs = std::filesystem;
 
 void DoorStudyConfig::Validate() const {
-  if (!(duration > 0) || !std::isfinite(duration))
-    throw FieldError(&duration, "duration", "expected > 0 s, found " + FormatNumber(duration));
+  if (!(duration > 0 && duration <= limits::kMaxSimulatedSeconds))
+    throw FieldError(&duration, "duration",
+                     "expected > 0 and <= " + FormatNumber(limits::kMaxSimulatedSeconds) + " s (24 h), found " +
+                         FormatNumber(duration));
   settings.ValidateControllerSettings();
   door.Validate();
   if (!(open_angle > door.play) || !std::isfinite(open_angle))
@@ -60,6 +64,10 @@ void DoorStudyConfig::Validate() const {
                         Axis{&sweep.mass, "sweep.mass", 0.0, 10.0, false, "kg"},
                         Axis{&sweep.gains, "sweep.gains", 0.0, 1.0, false, ""}}) {
     if (x.values->empty()) throw FieldError(x.values, x.key, "expected at least one value");
+    if (x.values->size() > static_cast<size_t>(limits::kMaxSweepValues))
+      throw FieldError(x.values, x.key,
+                       "expected at most " + std::to_string(limits::kMaxSweepValues) + " values, found " +
+                           std::to_string(x.values->size()));
     for (size_t i = 0; i < x.values->size(); ++i) {
       const double v = (*x.values)[i];
       if (!std::isfinite(v) || (x.lo_open ? !(v > x.lo) : !(v >= x.lo)) || v > x.hi)
@@ -70,6 +78,13 @@ void DoorStudyConfig::Validate() const {
                          static_cast<int>(i));
     }
   }
+  const size_t grid = sweep.stiffness.size() * sweep.damping.size() * sweep.mass.size();
+  if (grid > static_cast<size_t>(limits::kMaxSweepGridPoints))
+    throw FieldError(&sweep.stiffness, "sweep",
+                     "expected a grid of at most " + std::to_string(limits::kMaxSweepGridPoints) +
+                         " operator hands (stiffness x damping x mass), found " + std::to_string(sweep.stiffness.size()) +
+                         " x " + std::to_string(sweep.damping.size()) + " x " + std::to_string(sweep.mass.size()) + " = " +
+                         std::to_string(grid));
   for (size_t i = 0; i < sweep.controllers.size(); ++i) {
     try {
       ParseArchitecture(sweep.controllers[i]);
@@ -77,11 +92,15 @@ void DoorStudyConfig::Validate() const {
       throw FieldError(&sweep.controllers, "sweep.controllers", e.what(), static_cast<int>(i));
     }
   }
-  if (!(sweep.duration >= 0) || !std::isfinite(sweep.duration))
-    throw FieldError(&sweep.duration, "sweep.duration", "expected >= 0 s (0: the study's), found " + FormatNumber(sweep.duration));
-  for (auto [v, key] : {std::pair{&render.width, "render.width"}, std::pair{&render.height, "render.height"}})
-    if (*v < 16 || *v % 2)
-      throw FieldError(v, key, "expected an even size of at least 16 px, found " + std::to_string(*v));
+  if (!(sweep.duration >= 0 && sweep.duration <= limits::kMaxSimulatedSeconds))
+    throw FieldError(&sweep.duration, "sweep.duration",
+                     "expected >= 0 (0: the study's) and <= " + FormatNumber(limits::kMaxSimulatedSeconds) +
+                         " s (24 h), found " + FormatNumber(sweep.duration));
+  for (auto [v, key, max] : {std::tuple{&render.width, "render.width", limits::kMaxRenderWidth},
+                             std::tuple{&render.height, "render.height", limits::kMaxRenderHeight}})
+    if (*v < 16 || *v > max || *v % 2)
+      throw FieldError(v, key,
+                       "expected an even size of 16 to " + std::to_string(max) + " px, found " + std::to_string(*v));
   if (!(render.fps > 0) || render.fps > 100)
     throw FieldError(&render.fps, "render.fps", "expected 0 < fps <= 100, found " + FormatNumber(render.fps));
 }

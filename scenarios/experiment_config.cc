@@ -7,6 +7,7 @@
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/controller/io/archive.h>
+#include <s4c/controller/limits.h>
 #include <s4c/sim/offscreen_renderer.h>
 
 #include <yaml-cpp/yaml.h>
@@ -31,9 +32,13 @@ constexpr double kPayloadLimit = 4.0;                 // kg, the 4-DOF WAM's
 }  // namespace
 
 void ExperimentConfig::Validate() const {
-  if (!(duration > 0) || !std::isfinite(duration))
-    throw FieldError(&duration, "duration", "expected > 0 s, found " + FormatNumber(duration));
-  if (trials < 1) throw FieldError(&trials, "trials", "expected >= 1, found " + std::to_string(trials));
+  if (!(duration > 0 && duration <= limits::kMaxSimulatedSeconds))
+    throw FieldError(&duration, "duration",
+                     "expected > 0 and <= " + FormatNumber(limits::kMaxSimulatedSeconds) + " s (24 h), found " +
+                         FormatNumber(duration));
+  if (trials < 1 || trials > limits::kMaxTrials)
+    throw FieldError(&trials, "trials",
+                     "expected 1 to " + std::to_string(limits::kMaxTrials) + ", found " + std::to_string(trials));
   ValidateControllerSettings();
   if (kind == ExperimentKind::kFreeMotion) {
     if (amplitudes.empty()) throw FieldError(&amplitudes, "free_motion.amplitudes", "expected at least one row");

@@ -1,6 +1,7 @@
 #include <s4c/scenarios/identification.h>
 
 #include <s4c/controller/ident/signal.h>
+#include <s4c/controller/limits.h>
 #include <s4c/controller/run/run_loop.h>
 #include <s4c/controller/teleop/joint_hold.h>
 #include <s4c/sim/lockstep_clock.h>
@@ -27,22 +28,26 @@ void ProcessingOptions::Validate() const {
 void IdentificationConfig::Validate() const {
   processing.Validate();
   const double trims = processing.trim_start + processing.trim_end;
-  if (!(duration > trims) || !std::isfinite(duration))
+  // Identification keeps every sample, so the lengths bound its memory (controller/limits.h).
+  const double longest = limits::kMaxIdentificationSeconds;
+  if (!(duration > trims && duration <= longest))
     throw FieldError(&duration, "duration", "expected a finite length > the trims (" + FormatNumber(trims) +
-                                                " s), found " + FormatNumber(duration));
-  if (validation_trajectories < 1)
+                                                " s) and <= " + FormatNumber(longest) + " s, found " + FormatNumber(duration));
+  if (validation_trajectories < 1 || validation_trajectories > limits::kMaxTrials)
     throw FieldError(&validation_trajectories, "validation_trajectories",
-                     "expected >= 1, found " + std::to_string(validation_trajectories));
-  if (!(validation_duration > trims) || !std::isfinite(validation_duration))
+                     "expected 1 to " + std::to_string(limits::kMaxTrials) + ", found " +
+                         std::to_string(validation_trajectories));
+  if (!(validation_duration > trims && validation_duration <= longest))
     throw FieldError(&validation_duration, "validation_duration",
-                     "expected a finite length > the trims (" + FormatNumber(trims) + " s), found " +
-                         FormatNumber(validation_duration));
+                     "expected a finite length > the trims (" + FormatNumber(trims) + " s) and <= " +
+                         FormatNumber(longest) + " s, found " + FormatNumber(validation_duration));
   if (excitation.max_evaluations < 1)
     throw FieldError(&excitation.max_evaluations, "excitation.max_evaluations",
                      "expected >= 1, found " + std::to_string(excitation.max_evaluations));
-  if (!(excitation.max_seconds > 0) || !std::isfinite(excitation.max_seconds))
+  if (!(excitation.max_seconds > 0 && excitation.max_seconds <= limits::kMaxOptimizerSeconds))
     throw FieldError(&excitation.max_seconds, "excitation.max_seconds",
-                     "expected > 0 s, found " + FormatNumber(excitation.max_seconds));
+                     "expected > 0 and <= " + FormatNumber(limits::kMaxOptimizerSeconds) + " s, found " +
+                         FormatNumber(excitation.max_seconds));
 }
 
 Log MakeIdentLog(int n, std::size_t rows) {

@@ -1,5 +1,6 @@
 #include <s4c/sim/world.h>
 
+#include <s4c/controller/limits.h>
 #include <s4c/sim/mjcf_from_urdf.h>
 
 #include <algorithm>
@@ -49,17 +50,27 @@ void HardenDryFriction(mjModel* m, int dof, double impedance) noexcept {
 
 void SceneConfig::Validate() const {
   if (mjcf_path.empty()) throw ConfigError("scene: mjcf: no scene file given");
-  if (!(control_period > 0) || !std::isfinite(control_period))
-    throw FieldError(&control_period, "scene: control_period", "expected > 0 s, found " + FormatNumber(control_period));
-  if (!(timestep > 0) || timestep > control_period)
+  // Stated limits (controller/limits.h, docs/configuration.md): a timestep of 1e-9 s divides
+  // 2 ms exactly and would take two million substeps per cycle.
+  if (!(control_period >= limits::kMinControlPeriod && control_period <= limits::kMaxControlPeriod))
+    throw FieldError(&control_period, "scene: control_period",
+                     "expected " + FormatNumber(limits::kMinControlPeriod) + " to " +
+                         FormatNumber(limits::kMaxControlPeriod) + " s, found " + FormatNumber(control_period));
+  if (!(timestep >= limits::kMinTimestep && timestep <= limits::kMaxTimestep) || timestep > control_period)
     throw FieldError(&timestep, "scene: timestep",
-                     "expected 0 < timestep <= control_period (" + FormatNumber(control_period) + " s), found " +
+                     "expected " + FormatNumber(limits::kMinTimestep) + " to " + FormatNumber(limits::kMaxTimestep) +
+                         " s and <= control_period (" + FormatNumber(control_period) + " s), found " +
                          FormatNumber(timestep));
   const double n = control_period / timestep;
   if (std::fabs(n - std::round(n)) > 1e-9)
     throw FieldError(&timestep, "scene: timestep",
-                     FormatNumber(timestep) + " s does not divide the control period " +
-                         FormatNumber(control_period) + " s");
+                     "expected a divisor of the control period " + FormatNumber(control_period) + " s, found " +
+                         FormatNumber(timestep) + " s (" + FormatNumber(n) + " substeps)");
+  if (std::round(n) > limits::kMaxSubsteps)
+    throw FieldError(&timestep, "scene: timestep",
+                     "expected at most " + std::to_string(limits::kMaxSubsteps) +
+                         " substeps per control period, found " + FormatNumber(std::round(n)) + " (" +
+                         FormatNumber(control_period) + " s / " + FormatNumber(timestep) + " s)");
   std::set<std::string> names;
   for (const auto& a : arms) {
     if (a.name.empty()) throw ConfigError("scene: arms: an arm has no name");

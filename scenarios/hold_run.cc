@@ -34,7 +34,10 @@ HoldControllers::HoldControllers(sim::World& world) : world_(world) {
                         " controlled joints; the Table II gains cover 4");
     ArmState s = ArmState::Zero(arm.dof());
     arm.Read(&s);
-    controllers_.push_back(std::make_unique<JointHoldController>(*models_.back(), gains, s.q, world.control_period()));
+    // The arm sides' supervisor from the arm's own URDF limits: a home pose outside them, or a
+    // hold that runs away, faults and is reported instead of being held regardless.
+    controllers_.push_back(std::make_unique<JointHoldController>(*models_.back(), gains, s.q, world.control_period(),
+                                                                 SupervisorConfig::FromModel(*models_.back())));
     arms.push_back({arm.name(), &arm, controllers_.back().get()});
   }
   clock_ = std::make_unique<sim::LockstepClock>(world);

@@ -1,7 +1,7 @@
 #pragma once
 // The smallest lockstep scenario: every arm of the scene holds its initial pose with
 // JointHoldController (PID of the paper's Table II plus gravity compensation from the nominal
-// URDF model), through the run loop. Used by `s4c run`, its test and the lockstep benchmark.
+// URDF model), guarded by the arm sides' safety supervisor, through the run loop. Used by `s4c run`, its test and the lockstep benchmark.
 
 #include <s4c/controller/run/log.h>
 #include <s4c/controller/run/run_loop.h>
@@ -53,7 +53,7 @@ struct HoldRunResult {
   double simulated_seconds = 0.0;
   double wall_seconds = 0.0;
   std::vector<JointVector> max_error;  ///< per arm: max |q_true - q_ref| per joint over the run [rad]
-  int faults = 0;                      ///< cycles that returned kFault
+  int faults = 0;                      ///< cycles that returned kFault (a fault latches: every cycle after it)
   std::string first_fault;             ///< RunLoop::DescribeFirstFault, "" without a fault
   int warnings = 0;                    ///< MuJoCo warnings
 };

@@ -17,9 +17,17 @@ JointHoldController::JointHoldController(const RobotModel& model, const PidGains
   u_.setZero(model.dof());
 }
 
+JointHoldController::JointHoldController(const RobotModel& model, const PidGains& gains, const JointVector& q_ref,
+                                         double period, const SupervisorConfig& supervisor)
+    : JointHoldController(model, gains, q_ref, period) {
+  supervisor_.emplace(supervisor, model.dof());
+}
+
 void JointHoldController::Reset(const ArmState&) noexcept {
   pid_.Reset();
+  if (supervisor_) supervisor_->Reset();
   fault_ = Fault::kNone;
+  fault_joint_ = -1;
   sequence_ = 0;
 }
 
@@ -34,6 +42,11 @@ Status JointHoldController::Update(const ArmState& state, const Message*, JointV
     out->tau_ext.setZero(model_.dof());
   }
   if (fault_ != Fault::kNone) return Status::kFault;
+  if (supervisor_ && supervisor_->CheckState(state) == Status::kFault) {
+    fault_ = supervisor_->fault();
+    fault_joint_ = supervisor_->fault_joint();
+    return Status::kFault;
+  }
   Status s = GravityTorque(model_, ws_, state.q, &g_);
   if (s == Status::kOk) s = pid_.Step(q_ref_, state.q, &u_);
   if (s == Status::kBadSize || s == Status::kNotFinite) {
@@ -45,6 +58,10 @@ Status JointHoldController::Update(const ArmState& state, const Message*, JointV
     tau->setZero(model_.dof());
     fault_ = Fault::kNonFiniteOutput;
     return Status::kFault;
+  }
+  if (supervisor_) {
+    const Status t = supervisor_->CheckTorque(tau);
+    if (t == Status::kLimit && s == Status::kOk) s = Status::kLimit;
   }
   return s;
 }

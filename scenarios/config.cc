@@ -34,22 +34,23 @@ std::vector<std::string> SplitList(const std::string& text) {
   return items;
 }
 
-JointVector ParseVector(const std::string& text, const std::string& what) {
-  std::string s = text;
-  for (char& c : s)
-    if (c == ',') c = ' ';
-  std::istringstream in(s);
+std::vector<double> ParseNumbers(const std::string& text, const std::string& what, int max_count) {
   std::vector<double> values;
-  std::string token;
-  while (in >> token) {
+  for (const std::string& token : SplitList(text)) {
     char* end = nullptr;
     const double v = std::strtod(token.c_str(), &end);
     if (end == token.c_str() || *end != '\0' || !std::isfinite(v))
-      throw ConfigError(what + ": expected a number, found '" + token + "'");
+      throw ConfigError(what + ": expected a finite number, found '" + token + "'");
     values.push_back(v);
   }
-  if (values.size() > static_cast<size_t>(kMaxDof))
-    throw ConfigError(what + ": more than " + std::to_string(kMaxDof) + " values");
+  if (values.size() > static_cast<size_t>(max_count))
+    throw ConfigError(what + ": expected at most " + std::to_string(max_count) + " values, found " +
+                      std::to_string(values.size()));
+  return values;
+}
+
+JointVector ParseVector(const std::string& text, const std::string& what) {
+  const std::vector<double> values = ParseNumbers(text, what, kMaxDof);
   JointVector v(static_cast<int>(values.size()));
   for (size_t i = 0; i < values.size(); ++i) v(static_cast<int>(i)) = values[i];
   return v;

@@ -60,4 +60,9 @@ std::vector<std::string> SplitList(const std::string& text);
 /// Parses "a,b,c" or "a b c" into a vector. Throws ConfigError naming `what`.
 JointVector ParseVector(const std::string& text, const std::string& what);
 
+/// Parses "a,b,c" or "a b c" into at most `max_count` finite numbers (a list of values, not one
+/// per joint). Throws ConfigError naming `what`: "expected a number, found 'x'", "expected at
+/// most N values, found M".
+std::vector<double> ParseNumbers(const std::string& text, const std::string& what, int max_count);
+
 }  // namespace s4c::scenarios

@@ -31,7 +31,8 @@ namespace s4c {
 struct ChainSpec {
   std::string base_link;  ///< the model's fixed frame W
   std::string tip_link;   ///< end of the serial chain
-  /// Controlled joints in base-to-tip order; empty means every movable joint on the path.
+  /// Controlled joints in base-to-tip order; empty means every movable joint on the path that
+  /// locked_joints does not list.
   std::vector<std::string> controlled_joints;
   /// Positions [rad or m] of joints that do not move. A movable joint in the subtree that is
   /// neither controlled nor listed here is frozen at 0.

@@ -1,7 +1,9 @@
 // s4c: the command line of the testbed. `s4c --help` lists the commands; each has --help.
 
 #include <s4c/controller/io/archive.h>
+#include <s4c/controller/limits.h>
 #include <s4c/controller/model/dynamics.h>
+#include <s4c/controller/teleop/registry.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/hold_run.h>
 #include <s4c/scenarios/door_study.h>
@@ -28,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -84,15 +87,31 @@ struct ModelArgs {
       chain.controlled_joints = SplitList(controlled);
     }
     if (!locked.empty()) {
+      std::set<std::string> flagged;
       for (const std::string& item : SplitList(locked)) {
         const auto eq = item.find('=');
-        if (eq == std::string::npos)
+        const std::string name = item.substr(0, eq);
+        if (eq == std::string::npos || name.empty())
           throw ConfigError("--lock: expected name=position, found '" + item + "'");
-        chain.locked_joints[item.substr(0, eq)] =
-            ParseVector(item.substr(eq + 1), "--lock " + item.substr(0, eq))(0);
+        const JointVector position = ParseVector(item.substr(eq + 1), "--lock " + name);
+        if (position.size() != 1)  // "wam_j4=" must not read as 0
+          throw ConfigError("--lock " + name + ": expected one position [rad or m], found '" + item.substr(eq + 1) + "'");
+        if (!flagged.insert(name).second)
+          throw ConfigError("--lock: expected each joint once, found '" + name + "' twice");
+        chain.locked_joints[name] = position(0);  // over the arm file's, if it locks it too
       }
     }
-    return RobotModel::FromUrdf(*urdf, chain, file);
+    RobotModel model = RobotModel::FromUrdf(*urdf, chain, file);
+    // The library freezes a movable joint that is neither controlled nor locked at 0; from the
+    // command line that is almost always a joint forgotten in --controlled, so it is refused.
+    std::string forgotten;
+    for (const auto& l : model.locked_joints())
+      if (l.type != "fixed" && !chain.locked_joints.count(l.name)) forgotten += (forgotten.empty() ? "" : ", ") + l.name;
+    if (!forgotten.empty())
+      throw ConfigError(std::string(controlled.empty() ? "the chain" : "--controlled") +
+                        ": expected every movable joint controlled or locked, found " + forgotten +
+                        " in neither (add them to --controlled, or --lock name=position)");
+    return model;
   }
 };
 
@@ -366,8 +385,30 @@ int Door(const std::string& file, const std::string& out, const DoorOverrides& s
 int Sweep(const std::string& file, const std::string& parameter, const std::string& values_text,
           const std::string& controller, int magnitude, const std::string& out) {
   const ExperimentConfig e = LoadExperiment(ModelPath(file));
-  const JointVector parsed = ParseVector(values_text, "--values");
-  std::vector<double> values(parsed.data(), parsed.data() + parsed.size());
+  const std::vector<double> values = ParseNumbers(values_text, "--values", limits::kMaxSweepValues);
+  if (values.empty()) throw ConfigError("--values: expected at least one value, found none");
+  if (magnitude < 0 || magnitude >= e.magnitudes())
+    throw ConfigError("--magnitude: expected 0 to " + std::to_string(e.magnitudes() - 1) + " (the magnitudes of " + e.file +
+                      "), found " + std::to_string(magnitude));
+  if (!IsRegisteredController(controller)) {
+    std::string names;
+    for (const auto& n : ControllerNames()) names += (names.empty() ? "" : ", ") + n;
+    throw ConfigError("--controller: expected one of " + names + ", found '" + controller + "'");
+  }
+  // Every value checked before the first run, not when its turn comes.
+  for (size_t i = 0; i < values.size(); ++i) {
+    ExperimentConfig at = e;
+    if (parameter == "cf")
+      SetForceGain(&at, values[i]);
+    else
+      SetAccelerationScale(&at, values[i]);
+    try {
+      at.Validate();
+    } catch (const FieldError& error) {
+      throw ConfigError("--values[" + std::to_string(i) + "]: " + parameter + " = " + FormatNumber(values[i]) + ": " +
+                        error.problem());
+    }
+  }
   Progress progress("sweep " + parameter);
   const auto points = RunSweep(e, controller, parameter, values, magnitude, progress.Count(parameter));
   progress.Finish();
@@ -385,10 +426,7 @@ struct DoorSweepOverrides {
 int DoorSweep(const std::string& file, const std::string& out, const DoorSweepOverrides& set) {
   DoorStudyConfig c = LoadDoorStudy(ModelPath(file));
   if (set.quick) c.sweep = DoorSweepConfig::Quick();
-  auto values = [](const std::string& text, const char* flag) {
-    const JointVector v = ParseVector(text, flag);
-    return std::vector<double>(v.data(), v.data() + v.size());
-  };
+  auto values = [](const std::string& text, const char* flag) { return ParseNumbers(text, flag, limits::kMaxSweepValues); };
   if (set.stiffness) c.sweep.stiffness = values(*set.stiffness, "--stiffness");
   if (set.damping) c.sweep.damping = values(*set.damping, "--damping");
   if (set.mass) c.sweep.mass = values(*set.mass, "--mass");
@@ -426,8 +464,8 @@ struct SceneArgs {
     cmd->add_option("--scene", scene, "scene file (relative paths also looked up in models/)")
         ->capture_default_str();
     cmd->add_option("--camera", camera, "camera of the scene MJCF to render from")->capture_default_str();
-    cmd->add_option("--width", width, "image width [px]")->capture_default_str()->check(CLI::Range(16, 1280));
-    cmd->add_option("--height", height, "image height [px]")->capture_default_str()->check(CLI::Range(16, 960));
+    cmd->add_option("--width", width, "image width [px]")->capture_default_str()->check(CLI::Range(16, limits::kMaxRenderWidth));
+    cmd->add_option("--height", height, "image height [px]")->capture_default_str()->check(CLI::Range(16, limits::kMaxRenderHeight));
   }
 };
 
@@ -458,7 +496,9 @@ int Render(const SceneArgs& args, const std::string& out, const std::string& q_l
 }
 
 int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
-  if (!(duration > 0)) throw ConfigError("--duration: expected > 0 s");
+  if (!(duration > 0 && duration <= limits::kMaxSimulatedSeconds))
+    throw ConfigError("--duration: expected > 0 and <= " + FormatNumber(limits::kMaxSimulatedSeconds) +
+                      " s (24 h), found " + FormatNumber(duration));
   const std::string scene_path = ModelPath(args.scene);
   sim::World world(LoadScene(scene_path));
   fs::create_directories(out_dir);
@@ -485,6 +525,7 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
   metrics["control_period_s"] = world.control_period();
   metrics["substeps"] = world.substeps();
   metrics["faults"] = result.faults;
+  if (!result.first_fault.empty()) metrics["fault_description"] = result.first_fault;
   metrics["mujoco_warnings"] = result.warnings;
   std::string table;
   bool all_ok = true;
@@ -510,7 +551,9 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
          << "Simulated " << result.simulated_seconds << " s in " << Num(result.wall_seconds, 3, 'f')
          << " s wall (" << Num(result.simulated_seconds / result.wall_seconds, 0, 'f')
          << "x real time), " << world.substeps() << " physics substeps per 2 ms control period, "
-         << result.faults << " faults, " << result.warnings << " MuJoCo warnings.\n\n"
+         << result.faults << " faulted cycles, " << result.warnings << " MuJoCo warnings.\n\n"
+         << (result.first_fault.empty() ? std::string()
+                                        : "First fault (the safety supervisor of the arm sides): " + result.first_fault + "\n\n")
          << "![start](start.png) ![end](end.png)\n\n"
          << "Logs: one CSV per arm, columns:\n\n" << DescribeChannels(logs[0].log()) << "\n";
   std::printf("wrote %s (report.md, metrics.json, %d CSV logs, start.png, end.png)\n", out_dir.c_str(),
@@ -519,6 +562,8 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
   for (int i = 0; i < world.arm_count(); ++i)
     std::printf("%s %.3g mrad  ", world.arm(i).name().c_str(), 1e3 * result.max_error[i].maxCoeff());
   std::printf("\n");
+  if (!result.first_fault.empty())
+    std::fprintf(stderr, "s4c run: %d faulted cycles; first fault: %s\n", result.faults, result.first_fault.c_str());
   return all_ok && result.faults == 0 ? 0 : 1;
 }
 

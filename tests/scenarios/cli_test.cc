@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 
 namespace s4c {
@@ -99,19 +100,91 @@ TEST(Cli, CountsAndLengthsOutsideTheirRangeAreRefusedWithTheFlag) {
     const char* args;
     const char* says;
   };
-  for (const Case& c : {Case{"evaluate --trials -1", "--trials: expected >= 1, found -1"},
-                        Case{"evaluate --trials 0", "--trials: expected >= 1, found 0"},
-                        Case{"evaluate --duration -1", "--duration: expected > 0 s, found -1"},
-                        Case{"evaluate --duration nan", "--duration: expected > 0 s, found nan"},
+  // The upper bounds are the stated limits of controller/limits.h (docs/configuration.md).
+  for (const Case& c : {Case{"evaluate --trials -1", "--trials: expected 1 to 100, found -1"},
+                        Case{"evaluate --trials 0", "--trials: expected 1 to 100, found 0"},
+                        Case{"evaluate --trials 101", "--trials: expected 1 to 100, found 101"},
+                        Case{"evaluate --duration -1", "--duration: expected > 0 and <= 86400 s (24 h), found -1"},
+                        Case{"evaluate --duration nan", "--duration: expected > 0 and <= 86400 s (24 h), found nan"},
+                        Case{"evaluate --duration inf", "--duration: expected > 0 and <= 86400 s (24 h), found inf"},
                         Case{"evaluate --controllers ,", "--controllers: expected at least one"},
-                        Case{"door --duration 0", "--duration: expected > 0 s, found 0"},
+                        Case{"door --duration 0", "--duration: expected > 0 and <= 86400 s (24 h), found 0"},
+                        Case{"door --duration 1e9", "--duration: expected > 0 and <= 86400 s (24 h), found 1000000000"},
+                        Case{"door-sweep --duration inf", "--duration: expected >= 0 (0: the study's) and <= 86400 s"},
+                        Case{"door-sweep --mass 1,nan", "--mass: expected a finite number, found 'nan'"},
+                        Case{"run --duration inf", "--duration: expected > 0 and <= 86400 s (24 h), found inf"},
+                        Case{"run --duration 1e9", "--duration: expected > 0 and <= 86400 s (24 h), found 1000000000"},
+                        Case{"run --duration nan", "--duration: expected > 0 and <= 86400 s (24 h), found nan"},
                         Case{"identify --duration -3", "--duration: expected a finite length > the trims"},
-                        Case{"identify --validation 0", "--validation: expected >= 1, found 0"}}) {
+                        Case{"identify --duration 1e9", "--duration: expected a finite length > the trims (4 s) and <= 1800 s, found 1000000000"},
+                        Case{"identify --duration inf", "and <= 1800 s, found inf"},
+                        Case{"identify --validation-duration 1e5", "--validation-duration: expected a finite length > the trims (4 s) and <= 1800 s"},
+                        Case{"identify --max-seconds 1e9", "--max-seconds: expected > 0 and <= 3600 s, found 1000000000"},
+                        Case{"identify --validation 0", "--validation: expected 1 to 100, found 0"},
+                        Case{"sweep --values 0.1,nan", "--values: expected a finite number, found 'nan'"},
+                        Case{"sweep --values 0.1,7", "--values[1]: cf = 7: expected"},
+                        Case{"sweep --magnitude 9", "--magnitude: expected 0 to 1"},
+                        Case{"sweep --controller 5c", "--controller: expected one of 2c-GC"}}) {
     const Result r = S4c(std::string(c.args) + " --out " + (fs::temp_directory_path() / "s4c_cli_never").string());
     EXPECT_EQ(r.code, 2) << c.args << ": " << r.out;
     EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << ": " << r.out;
   }
   EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "s4c_cli_never"));
+}
+
+TEST(Cli, LockedAndOmittedJointsAreStatedNotAssumed) {
+  const std::string urdf = ModelFile("wam/follower.urdf") + " --tip wam_tool";
+  // --lock without --controlled locks the joint (it used to be ignored: all 7 controlled).
+  Result r = S4c("model info " + urdf + " --lock wam_j5=0.5,wam_j6=0,wam_j7=0 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["dof"], 4);
+  ASSERT_EQ(j["locked_joints"].size(), 3u);
+  EXPECT_EQ(j["locked_joints"][0]["name"], "wam_j5");
+  EXPECT_DOUBLE_EQ(j["locked_joints"][0]["position"].get<double>(), 0.5);
+  // An empty position is refused, not read as 0; so is a joint locked twice.
+  r = S4c("model info " + urdf + " --lock wam_j5=,wam_j6=0,wam_j7=0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--lock wam_j5: expected one position [rad or m], found ''"), std::string::npos) << r.out;
+  r = S4c("model info " + urdf + " --lock wam_j7=1,wam_j7=0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--lock: expected each joint once, found 'wam_j7' twice"), std::string::npos) << r.out;
+  // A movable joint left out of --controlled and not locked is refused, not frozen at 0.
+  r = S4c("model info " + urdf + " --controlled wam_j1,wam_j2,wam_j3,wam_j4 --lock wam_j5=0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--controlled: expected every movable joint controlled or locked, found wam_j6, wam_j7 in neither"),
+            std::string::npos)
+      << r.out;
+  // The shipped arm files state every joint.
+  for (const char* arm : {"wam/leader.yaml", "wam/follower.yaml", "wam/leader_haptic.yaml"})
+    EXPECT_EQ(S4c("model info " + ModelFile(arm)).code, 0) << arm;
+}
+
+TEST(Cli, RunReportsTheSupervisorsFaults) {
+  // A home pose far outside J2's limits: the hold controller's supervisor faults on the first
+  // cycle, and `s4c run` says so in its metrics, its report and its exit code.
+  const fs::path dir = TempDir("run_fault");
+  std::ifstream arm_in(ModelFile("wam/leader.yaml"));
+  std::string arm((std::istreambuf_iterator<char>(arm_in)), {});
+  arm.replace(arm.find("urdf: leader.urdf"), 17, "urdf: " + ModelFile("wam/leader.urdf"));
+  arm.replace(arm.find("home: [0.0, -2.0, 0.0, 3.13]"), 28, "home: [0.0, -20.0, 0.0, 3.13]");
+  std::ofstream(dir / "leader.yaml") << arm;
+  std::ofstream(dir / "scene.yaml") << "mjcf: " << ModelFile("scenes/teleop.xml") << "\nplant: "
+                                    << ModelFile("scenes/teleop_plant.yaml") << "\narms:\n"
+                                    << "  - {name: leader, arm: " << (dir / "leader.yaml").string()
+                                    << ", include: leader_arm.xml}\n  - {name: follower, arm: "
+                                    << ModelFile("wam/follower.yaml") << ", include: follower_arm.xml}\n";
+  const Result r = S4c("run --scene " + (dir / "scene.yaml").string() + " --duration 0.2 --width 32 --height 32 --out " +
+                       (dir / "out").string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("first fault: leader: position limit at joint 2, t = 0.000 s"), std::string::npos) << r.out;
+  const auto metrics = nlohmann::json::parse(std::ifstream(dir / "out" / "metrics.json"));
+  EXPECT_EQ(metrics["faults"].get<int>(), 100);
+  EXPECT_NE(metrics["fault_description"].get<std::string>().find("position limit at joint 2"), std::string::npos);
+  std::ifstream report_in(dir / "out" / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(report_in)), {});
+  EXPECT_NE(report.find("First fault (the safety supervisor of the arm sides): leader: position limit"), std::string::npos)
+      << report;
 }
 
 TEST(Cli, AMistypedCommandIsNamedWithTheCommands) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -120,6 +121,8 @@ int Main(int argc, char** argv) {
       if (corrupt_bits) c->corrupt_bits = *corrupt_bits;
       if (seed) c->seed = *seed;
     }
+    if (!(duration >= 0) || !std::isfinite(duration))  // nan or -1 would run until a signal, as 0 does
+      throw ConfigError("--duration: expected a finite value >= 0 s (0: until a signal), found " + FormatNumber(duration));
     Relay relay(config);
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);

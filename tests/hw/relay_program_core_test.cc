@@ -151,6 +151,14 @@ TEST(RelayProgram, ABadRelayFileIsRefusedWithItsLineAndKey) {
   ASSERT_GT(again, 0);
   EXPECT_EQ(ExitCode(again), 2);
   EXPECT_THAT(Read(dir / "stderr"), HasSubstr("relay.yaml:2: impairment.dealy: unknown key"));
+  // A duration that is not a length would run until a signal, as 0 does.
+  for (const char* bad : {"nan", "-1"}) {
+    const pid_t flag = Start(dir, {"--duration", bad});
+    ASSERT_GT(flag, 0);
+    EXPECT_EQ(ExitCode(flag), 2) << bad;
+    EXPECT_THAT(Read(dir / "stderr"),
+                HasSubstr(std::string("--duration: expected a finite value >= 0 s (0: until a signal), found ") + bad));
+  }
   fs::remove_all(dir);
 }
 

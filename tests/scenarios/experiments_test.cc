@@ -108,7 +108,7 @@ TEST(ScenarioFiles, BaseFileErrorsNameTheirFile) {
   // A bad value the variant inherits names the base file and its line.
   std::ofstream(dir / "variant.yaml") << "base: base.yaml\nname: v\n";
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment((dir / "variant.yaml").string()); }),
-              HasSubstr((dir / "base.yaml").string() + ":3: duration: expected > 0 s, found -1"));
+              HasSubstr((dir / "base.yaml").string() + ":3: duration: expected > 0 and <= 86400 s (24 h), found -1"));
   fs::remove_all(dir);
 }
 

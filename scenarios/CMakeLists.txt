@@ -26,6 +26,7 @@ add_library(s4c_scenarios
   replay.cc
   spectrum.cc
   stability.cc
+  soak.cc
 )
 add_library(s4c::scenarios ALIAS s4c_scenarios)
 target_link_libraries(s4c_scenarios

@@ -13,6 +13,7 @@
 #include <s4c/scenarios/replay.h>
 #include <s4c/scenarios/reproduce.h>
 #include <s4c/scenarios/settings.h>
+#include <s4c/scenarios/soak.h>
 #include <s4c/scenarios/stability.h>
 #include <s4c/sim/mjcf_from_urdf.h>
 #include <s4c/sim/offscreen_renderer.h>
@@ -361,6 +362,24 @@ int Door(const std::string& file, const std::string& out, const DoorOverrides& s
   std::printf("door study: %zu controllers in %.1f s (%.0f simulated s); wrote %s/report.md\n", r.metrics.size(),
               r.wall_seconds, r.simulated_seconds, out.c_str());
   return 0;
+}
+
+// `s4c soak`: exit 0 when every run passed, 1 when one failed its checks (the summary says
+// which), 2 on an error.
+int Soak(SoakOptions o, const std::string& controllers, const std::string& parts, bool fixed_hand,
+         const std::string& out) {
+  if (!controllers.empty()) o.controllers = SplitList(controllers);
+  if (!parts.empty()) o.parts = SplitList(parts);
+  o.randomize_hand = !fixed_hand;
+  o.Validate();
+  Progress progress("soak");
+  const SoakResult r = RunSoak(o, [&](double f, const std::string& l) { progress.Update(f, l); });
+  progress.Finish();
+  WriteSoak(out, r);
+  std::printf("soak: %s; %zu runs, %.0f simulated s in %.1f s, peak memory %.1f MB; wrote %s/soak.md, soak.json\n",
+              r.passed() ? "passed" : "FAILED", r.runs.size(), o.duration * static_cast<double>(r.runs.size()),
+              r.wall_seconds, r.peak_rss_mb, out.c_str());
+  return r.passed() ? 0 : 1;
 }
 
 int Sweep(const std::string& file, const std::string& parameter, const std::string& values_text,
@@ -733,6 +752,23 @@ int main(int argc, char** argv) {
   stability->add_flag("--no-spectra", stab_no_spectra, "no free-motion spectra");
   stability->add_option("--out", stab_out, "results folder")->capture_default_str();
 
+  CLI::App* soak = app.add_subcommand(
+      "soak", "long randomized operator run (free motion, door): energy bound, faults, memory, MuJoCo warnings; soak.md, soak.json");
+  SoakOptions soak_o;
+  std::string soak_controllers, soak_parts, soak_out = "results/soak";
+  bool soak_fixed_hand = false;
+  soak->add_option("--duration", soak_o.duration, "simulated seconds per part and controller")->capture_default_str();
+  soak->add_option("--controllers", soak_controllers, "comma-separated (default: 2c-GC,4c-DC)");
+  soak->add_option("--parts", soak_parts, "comma-separated: free_motion, door (default: both)");
+  soak->add_option("--seed", soak_o.seed, "of the operator's noise, the hands and the scenes")->capture_default_str();
+  soak->add_option("--free-scenario", soak_o.free_scenario, "free-motion scenario file")->capture_default_str();
+  soak->add_option("--door-scenario", soak_o.door_scenario, "door scenario file")->capture_default_str();
+  soak->add_option("--door-hold", soak_o.door_hold, "[s] longest random hold of the last waypoint per door episode")->capture_default_str();
+  soak->add_flag("--fixed-hand", soak_fixed_hand, "door: the file's hand and exactly --door-hold of hold every episode");
+  soak->add_option("--energy-bound", soak_o.energy_bound, "[J] most energy the two-port may give out")->capture_default_str();
+  soak->add_option("--report-every", soak_o.report_every, "[simulated s] between progress lines and memory samples")->capture_default_str();
+  soak->add_option("--out", soak_out, "results folder")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -761,6 +797,7 @@ int main(int argc, char** argv) {
     if (replay->parsed()) return Replay(ro, replay_out);
     if (render->parsed()) return Render(render_args, render_out, q_leader, q_follower);
     if (run->parsed()) return Run(run_args, duration, run_out);
+    if (soak->parsed()) return Soak(soak_o, soak_controllers, soak_parts, soak_fixed_hand, soak_out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "s4c: error: %s\n", e.what());
     return 2;

@@ -144,15 +144,16 @@ class DoorSoakHooks final : public LoopHooks {
   std::vector<bool> upper_, fore_;
 };
 
-// Steps the loop `cycles` times or until a fault; reports progress every `every` cycles.
-// Returns the cycles run.
-std::size_t RunCycles(Bilateral& system, LoopHooks* hooks, std::size_t cycles, std::size_t every,
+// Steps the loop `cycles` times or until a fault; `tick(c)` after the c-th cycle of this call
+// whenever the run's cycle count `clock` reaches a multiple of `every` (progress and memory
+// samples keep their pace across episodes). Returns the cycles run.
+std::size_t RunCycles(Bilateral& system, LoopHooks* hooks, std::size_t cycles, std::size_t every, std::size_t* clock,
                       const std::function<void(std::size_t)>& tick) {
   std::size_t c = 0;
   while (c < cycles) {
     system.Cycle(hooks);
     ++c;
-    if (every && c % every == 0) tick(c);
+    if (++*clock % every == 0) tick(c);
     if (system.loop().faulted_cycles() > 0) break;
   }
   return c;
@@ -250,6 +251,7 @@ SoakResult RunSoak(const SoakOptions& o, const std::function<void(double, const 
       run.controller = controller;
       const std::string label = part + "/" + controller;
       double t = 0;  // simulated seconds of this run
+      std::size_t clock = 0;  // cycles of this run
       std::uint64_t episode_seed = o.seed * 1000003u + static_cast<std::uint64_t>(result.runs.size()) * 1009u;
       while (t < o.duration - 1e-9) {
         ++run.episodes;
@@ -271,7 +273,7 @@ SoakResult RunSoak(const SoakOptions& o, const std::function<void(double, const 
           const double T = world.control_period();
           const auto cycles = static_cast<std::size_t>(std::lround((o.duration - t) / T));
           const auto every = static_cast<std::size_t>(std::max(1L, std::lround(o.report_every / T)));
-          const std::size_t ran = RunCycles(system, &hooks, cycles, every, tick_at(T, t));
+          const std::size_t ran = RunCycles(system, &hooks, cycles, every, &clock, tick_at(T, t));
           Absorb(&run, hooks.meter);
           run.max_operator_torque = std::max(run.max_operator_torque, hooks.max_tau());
           run.mujoco_warnings += world.warning_count();
@@ -317,18 +319,16 @@ SoakResult RunSoak(const SoakOptions& o, const std::function<void(double, const 
                                         hooks.fore_force});
             };
           };
-          std::size_t ran = RunCycles(system, &hooks, plan_cycles, every, door_tick(t));
+          std::size_t ran = RunCycles(system, &hooks, plan_cycles, every, &clock, door_tick(t));
           const double plan_angle = door.angle();
-          // The hold, cycle by cycle in blocks of one report, watching the upper arm.
+          // The hold, cycle by cycle, watching the upper arm.
+          const auto hold_tick = door_tick(t);
           while (system.loop().faulted_cycles() == 0 && ran < all_cycles) {
-            const std::size_t block = std::min(every, all_cycles - ran);
-            const std::size_t before = ran;
-            for (std::size_t k = 0; k < block && system.loop().faulted_cycles() == 0; ++k, ++ran) {
-              system.Cycle(&hooks);
-              if (run.upper_arm_touch_after_plan < 0 && hooks.upper_force > c.contact_threshold)
-                run.upper_arm_touch_after_plan = static_cast<double>(ran + 1) * T;
-            }
-            if (ran - before == every) door_tick(t + static_cast<double>(before) * T)(every);
+            system.Cycle(&hooks);
+            ++ran;
+            if (run.upper_arm_touch_after_plan < 0 && hooks.upper_force > c.contact_threshold)
+              run.upper_arm_touch_after_plan = static_cast<double>(ran) * T;
+            if (++clock % every == 0) hold_tick(ran);
           }
           run.door_angles.emplace_back(plan_angle, door.angle());
           Absorb(&run, hooks.meter);

@@ -760,7 +760,9 @@ int main(int argc, char** argv) {
   soak->add_option("--duration", soak_o.duration, "simulated seconds per part and controller")->capture_default_str();
   soak->add_option("--controllers", soak_controllers, "comma-separated (default: 2c-GC,4c-DC)");
   soak->add_option("--parts", soak_parts, "comma-separated: free_motion, door (default: both)");
-  soak->add_option("--seed", soak_o.seed, "of the operator's noise, the hands and the scenes")->capture_default_str();
+  // Checked on the text: a negative number would wrap around in the unsigned seed.
+  soak->add_option("--seed", soak_o.seed, "of the operator's noise, the hands and the scenes")
+      ->check(CLI::Range(0.0, 1e18))->capture_default_str();
   soak->add_option("--free-scenario", soak_o.free_scenario, "free-motion scenario file")->capture_default_str();
   soak->add_option("--door-scenario", soak_o.door_scenario, "door scenario file")->capture_default_str();
   soak->add_option("--door-hold", soak_o.door_hold, "[s] longest random hold of the last waypoint per door episode")->capture_default_str();

@@ -62,4 +62,16 @@ inline constexpr int kMaxRenderHeight = 960;
 /// holds about 90 bytes of memory per byte of input (a 50 MB file took 4.56 GB and 51 s).
 inline constexpr std::size_t kMaxInputFileBytes = 2u << 20;
 
+/// Deepest nesting of elements in a URDF: 64 levels. The shipped URDFs nest at most 5 deep
+/// (robot, link, visual, geometry, mesh). urdfdom's parse time grows faster than the depth
+/// (`s4c model` on leader.urdf with nested <visual> children: 6,000 levels 1.0 s, 12,000 4.7 s,
+/// 18,237 16.7 s in a 110 kB file, well under kMaxInputFileBytes), so the depth is checked
+/// before the parser sees the file.
+inline constexpr int kMaxUrdfNesting = 64;
+
+/// Deepest nesting of flow lists and mappings (`[`, `{`) in a YAML file: 200 levels. The
+/// shipped files nest at most 4 deep; yaml-cpp recurses once per level and refuses a value
+/// 100,000 deep only with "bad file", so the depth is checked before it parses.
+inline constexpr int kMaxYamlNesting = 200;
+
 }  // namespace s4c::limits

@@ -2,8 +2,14 @@
 
 #include <s4c/controller/limits.h>
 
+#include <yaml-cpp/depthguard.h>
+
+#include <cctype>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <system_error>
 
 namespace s4c::yaml {
@@ -32,6 +38,43 @@ void RefuseDuplicateKeys(const YAML::Node& n, const std::string& file, const std
   }
 }
 
+// yaml-cpp recurses once per level of a flow list or mapping and refuses one 100,000 deep only
+// as "bad file" (its recursion guard); the depth is checked here first, against a stated limit.
+// Quoted scalars and comments are skipped; a bracket inside a block scalar counts, which can
+// only refuse a file with 200 of them open at once.
+void CheckNesting(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // YAML::LoadFile says what is wrong
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  int depth = 0, line = 1;
+  char quote = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') ++line;
+    if (quote) {
+      if (c == '\\' && quote == '"') ++i;  // an escaped character, possibly a quote
+      else if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      if (c == '"' || i == 0 || std::isspace(static_cast<unsigned char>(text[i - 1])) ||
+          std::strchr("[{,:", text[i - 1]))  // an apostrophe inside a plain word is not a quote
+        quote = c;
+    } else if (c == '#' && (i == 0 || std::isspace(static_cast<unsigned char>(text[i - 1])))) {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limits::kMaxYamlNesting)
+        throw ConfigError(path + ":" + std::to_string(line) + ": lists or mappings nested " + std::to_string(depth) +
+                          " deep; expected a nesting depth of at most " + std::to_string(limits::kMaxYamlNesting) +
+                          " (docs/configuration.md)");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
 }  // namespace
 
 void CheckInputSize(const std::string& path, const std::string& what) {
@@ -46,11 +89,15 @@ void CheckInputSize(const std::string& path, const std::string& what) {
 
 YAML::Node LoadFile(const std::string& path, const std::string& what) {
   CheckInputSize(path, what);
+  CheckNesting(path);
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot read the " + what);
+  } catch (const YAML::DeepRecursion& e) {  // block nesting (`- - - ...`), which CheckNesting does not count
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: nested deeper than " +
+                      std::to_string(e.depth()) + " levels, yaml-cpp's limit");
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }

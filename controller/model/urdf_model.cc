@@ -2,6 +2,7 @@
 // real-time library needs Eigen only; this translation unit is the s4c::urdf library.
 
 #include <s4c/controller/model/robot_model.h>
+#include <s4c/controller/model/chain_names.h>
 
 #include <s4c/controller/limits.h>
 #include <s4c/controller/model/skew.h>
@@ -13,7 +14,9 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -109,10 +112,85 @@ std::mutex& LogMutex() {
   return m;
 }
 
+// What TinyXML would accept silently or spend super-linear time on, refused before urdfdom
+// sees the text: a control byte (binary data: XML 1.0 allows only tab, CR and LF below 0x20),
+// anything but comments after the root element closes (TinyXML stops reading there), and
+// elements nested deeper than limits::kMaxUrdfNesting. A light scan: comments, processing
+// instructions, CDATA and quoted attribute values are skipped, nothing else is interpreted.
+void CheckXmlShape(const std::string& xml, const std::string& source) {
+  int line = 1, depth = 0;
+  std::string root;
+  bool closed = false;
+  const auto where = [&] { return source + ":" + std::to_string(line) + ": "; };
+  // Moves i past the first `end` at or after it, counting lines; false if there is none.
+  const auto skip_to = [&](std::size_t* i, const char* end) {
+    const std::size_t at = xml.find(end, *i);
+    const std::size_t stop = at == std::string::npos ? xml.size() : at + std::strlen(end);
+    line += static_cast<int>(std::count(xml.begin() + static_cast<long>(*i), xml.begin() + static_cast<long>(stop), '\n'));
+    *i = stop;
+    return at != std::string::npos;
+  };
+  for (std::size_t i = 0; i < xml.size();) {
+    const unsigned char c = static_cast<unsigned char>(xml[i]);
+    if (c < 0x20 && c != '\t' && c != '\r' && c != '\n') {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", c);
+      throw ModelError(where() + "byte " + hex + " is not allowed in XML (expected text; is this a binary file?)");
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      skip_to(&i, "-->");
+      continue;
+    }
+    if (closed && !std::isspace(c))
+      throw ModelError(where() + "content after the closing </" + root + ">; expected nothing but comments");
+    if (c == '\n') ++line;
+    if (c != '<') {
+      ++i;
+      continue;
+    }
+    if (xml.compare(i, 2, "<?") == 0) {
+      skip_to(&i, "?>");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      skip_to(&i, "]]>");
+    } else if (xml.compare(i, 2, "<!") == 0) {
+      skip_to(&i, ">");
+    } else if (xml.compare(i, 2, "</") == 0) {
+      skip_to(&i, ">");
+      if (--depth == 0) closed = true;
+    } else {
+      const int at_line = line;
+      std::size_t j = i + 1;
+      const std::size_t name_end = xml.find_first_of(" \t\r\n/>", j);
+      const std::string name = xml.substr(j, name_end == std::string::npos ? std::string::npos : name_end - j);
+      char quote = 0;
+      for (; j < xml.size() && (quote || xml[j] != '>'); ++j) {
+        if (xml[j] == '\n') ++line;
+        if (quote) {
+          if (xml[j] == quote) quote = 0;
+        } else if (xml[j] == '"' || xml[j] == '\'') {
+          quote = xml[j];
+        }
+      }
+      const bool empty = j < xml.size() && xml[j - 1] == '/';
+      i = j + 1;
+      if (depth == 0) root = name;
+      if (empty) {
+        if (depth == 0) closed = true;
+      } else if (++depth > limits::kMaxUrdfNesting) {
+        line = at_line;
+        throw ModelError(where() + "<" + name + "> is nested " + std::to_string(depth) +
+                         " elements deep; expected a depth of at most " + std::to_string(limits::kMaxUrdfNesting) +
+                         " (docs/configuration.md)");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::shared_ptr<urdf::ModelInterface> ParseUrdfString(const std::string& xml,
                                                       const std::string& source) {
+  CheckXmlShape(xml, source);
   urdf::ModelInterfaceSharedPtr urdf;
   std::string why;
   {
@@ -142,6 +220,58 @@ std::shared_ptr<urdf::ModelInterface> ParseUrdfFile(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return ParseUrdfString(text.str(), path);
+}
+
+void CheckChainNames(const urdf::ModelInterface& urdf, const ChainSpec& spec, const std::string& source) {
+  const auto list = [](const auto& named) {
+    std::string names;
+    for (const auto& [n, unused] : named) names += (names.empty() ? "" : ", ") + n;
+    return names;
+  };
+  const urdf::LinkConstSharedPtr base = urdf.getLink(spec.base_link);
+  if (!base)
+    throw FieldError(&spec.base_link, "base_link",
+                     "'" + spec.base_link + "' not in " + source + " (links: " + list(urdf.links_) + ")");
+  const urdf::LinkConstSharedPtr tip = urdf.getLink(spec.tip_link);
+  if (!tip)
+    throw FieldError(&spec.tip_link, "tip_link",
+                     "'" + spec.tip_link + "' not in " + source + " (links: " + list(urdf.links_) + ")");
+  std::vector<std::string> path;
+  for (urdf::LinkConstSharedPtr l = tip; l != base; l = l->getParent()) {
+    if (!l->getParent() || !l->parent_joint)
+      throw FieldError(&spec.tip_link, "tip_link",
+                       "'" + spec.tip_link + "' is not below base link '" + spec.base_link + "' in " + source +
+                           "; expected a link reached from the base through joints");
+    path.push_back(l->parent_joint->name);
+  }
+  std::reverse(path.begin(), path.end());
+  for (std::size_t i = 0; i < spec.controlled_joints.size(); ++i) {
+    const std::string& name = spec.controlled_joints[i];
+    const int element = static_cast<int>(i);
+    if (!urdf.getJoint(name))
+      throw FieldError(&spec.controlled_joints, "controlled_joints",
+                       "'" + name + "' not in " + source + " (joints: " + list(urdf.joints_) + ")", element);
+    if (std::find(path.begin(), path.end(), name) == path.end())
+      throw FieldError(&spec.controlled_joints, "controlled_joints",
+                       "'" + name + "' is not on the path from '" + spec.base_link + "' to '" + spec.tip_link +
+                           "' in " + source,
+                       element);
+    if (std::find(spec.controlled_joints.begin(), spec.controlled_joints.begin() + element, name) !=
+        spec.controlled_joints.begin() + element)
+      throw FieldError(&spec.controlled_joints, "controlled_joints",
+                       "'" + name + "' is listed twice; expected each joint once", element);
+  }
+  for (const auto& [name, q] : spec.locked_joints) {
+    const urdf::JointConstSharedPtr j = urdf.getJoint(name);
+    if (!j)
+      throw FieldError(&spec.locked_joints, "locked_joints",
+                       "'" + name + "' not in " + source + " (joints: " + list(urdf.joints_) + ")");
+    if (Movable(j->type) && j->type != urdf::Joint::CONTINUOUS && j->limits &&
+        (q < j->limits->lower || q > j->limits->upper))
+      throw FieldError(&spec.locked_joints, "locked_joints",
+                       name + ": expected a position within its limits [" + Num(j->limits->lower) + ", " +
+                           Num(j->limits->upper) + "] in " + source + ", found " + Num(q));
+  }
 }
 
 RobotModel RobotModel::FromUrdfFile(const std::string& path, const ChainSpec& spec) {

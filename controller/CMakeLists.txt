@@ -47,4 +47,6 @@ target_link_libraries(s4c_ident PUBLIC s4c_core PRIVATE NLopt::nlopt $<BUILD_INT
 
 add_library(s4c_io io/yaml_fields.cc io/archive.cc io/arm_file.cc io/parameter_file.cc)
 add_library(s4c::io ALIAS s4c_io)
-target_link_libraries(s4c_io PUBLIC s4c_core yaml-cpp PRIVATE $<BUILD_INTERFACE:s4c_warnings>)
+target_link_libraries(s4c_io PUBLIC s4c_core yaml-cpp
+                      PRIVATE s4c_urdf  # the arm file checks its chain and home against the URDF
+                      $<BUILD_INTERFACE:s4c_warnings>)

@@ -2,6 +2,7 @@
 
 #include <s4c/scenarios/claims.h>
 
+#include <s4c/controller/io/archive.h>
 #include <s4c/controller/io/yaml_fields.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/format.h>
@@ -74,15 +75,51 @@ JointVector Vector(const YAML::Node& n, const std::string& file, const std::stri
 }  // namespace fields
 
 
+// The claims file is read by hand (its claims are a tagged union the archive does not model),
+// so each mapping is checked here as strictly as the archive checks the others: a mapping where
+// one belongs, no key it does not declare (with the archive's did-you-mean), and duplicates
+// already refused by yaml::LoadMap.
 void RefuseUnknown(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
                    const std::string& context) {
+  if (!map.IsMap()) {
+    const std::string field = context.empty() ? "the top level" : context.substr(0, context.size() - 1);
+    throw ConfigError(fields::Where(file, map, field) + ": expected a mapping, found " + yaml::detail::Describe(map));
+  }
   for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    throw ConfigError(fields::Where(file, kv.first, context + key) + ": unknown key (allowed: " + list + ")");
+    const std::string guess = yaml::NearMiss(key, allowed);
+    throw ConfigError(fields::Where(file, kv.first, context + key) + ": unknown key; allowed: " + list +
+                      (guess.empty() ? "" : "; did you mean " + guess + "?"));
   }
+}
+
+// A claim's (or the defaults') `setting:`: what the run must have been made with. A misspelled
+// key or a value of the wrong kind would make the claim match no run and report "not run".
+std::map<std::string, json> ReadSetting(const YAML::Node& s, const std::string& file, const std::string& field) {
+  static const std::vector<std::string> numbers{"force_gain", "acceleration_scale", "assist_gain"};
+  static const std::vector<std::string> names{"model_friction", "protocol", "implementation"};
+  std::vector<std::string> allowed = numbers;
+  allowed.insert(allowed.end(), names.begin(), names.end());
+  RefuseUnknown(s, allowed, file, field + ".");
+  std::map<std::string, json> setting;
+  for (const auto& kv : s) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(numbers.begin(), numbers.end(), key) != numbers.end())
+      setting[key] = fields::Double(kv.second, file, field + "." + key);
+    else
+      setting[key] = fields::String(kv.second, file, field + "." + key);
+  }
+  return setting;
+}
+
+bool ReadBool(const YAML::Node& n, const std::string& file, const std::string& field) {
+  const std::string text = fields::String(n, file, field);
+  if (text != "true" && text != "false")
+    throw ConfigError(fields::Where(file, n, field) + ": expected true or false, found '" + text + "'");
+  return text == "true";
 }
 
 std::string Text(const YAML::Node& map, const std::string& key, const std::string& file, const std::string& ctx,
@@ -163,22 +200,13 @@ PaperClaim ReadClaim(const YAML::Node& c, const std::string& file, size_t index,
     if (j < 1 || j != std::floor(j)) throw ConfigError(fields::Where(file, joints[i], at + "joints") + ": expected joint numbers from 1");
     p.joints.push_back(static_cast<int>(j));
   }
-  const YAML::Node sig = fields::Required(c, "significant", file, at);
-  p.significant = sig.as<std::string>() == "true";
-  if (!p.significant && sig.as<std::string>() != "false")
-    throw ConfigError(fields::Where(file, sig, at + "significant") + ": expected true or false");
-  if (const YAML::Node v = c["value"]) p.value = v.as<std::string>() == "true";
+  p.significant = ReadBool(fields::Required(c, "significant", file, at), file, at + "significant");
+  if (const YAML::Node v = c["value"]) p.value = ReadBool(v, file, at + "value");
   p.low = Text(c, "low", file, at, p.kind == "range");
   p.high = Text(c, "high", file, at, p.kind == "range");
   p.expected = Text(c, "expected", file, at, p.kind == "ratio");
   if (const YAML::Node t = c["tolerance"]) p.tolerance = fields::Double(t, file, at + "tolerance");
-  if (const YAML::Node s = c["setting"]) {
-    if (!s.IsMap()) throw ConfigError(fields::Where(file, s, at + "setting") + ": expected a mapping");
-    for (const auto& kv : s) {
-      const std::string key = kv.first.as<std::string>(), text = kv.second.as<std::string>();
-      p.setting[key] = IsNumber(text) ? json(std::strtod(text.c_str(), nullptr)) : json(text);
-    }
-  }
+  if (const YAML::Node s = c["setting"]) p.setting = ReadSetting(s, file, at + "setting");
   const bool transparency = p.experiment == "free_motion" || p.experiment == "hard_contact" || p.experiment == "estimation";
   if (transparency) {
     for (const auto& [key, v] : defaults.setting)
@@ -239,19 +267,12 @@ PaperClaims LoadPaperClaims(const std::string& path_in) {
   paper.file = path;
   ClaimDefaults defaults;
   if (const YAML::Node d = root["defaults"]) {
-    if (!d.IsMap()) throw ConfigError(fields::Where(path, d, "defaults") + ": expected a mapping");
     RefuseUnknown(d, {"definition", "setting"}, path, "defaults.");
     if (d["definition"]) defaults.definition = Text(d, "definition", path, "defaults.");
     if (defaults.definition != "project" && defaults.definition != "group")
       throw ConfigError(fields::Where(path, d["definition"], "defaults.definition") + ": expected project or group, found '" +
                         defaults.definition + "'");
-    if (const YAML::Node s = d["setting"]) {
-      if (!s.IsMap()) throw ConfigError(fields::Where(path, s, "defaults.setting") + ": expected a mapping");
-      for (const auto& kv : s) {
-        const std::string key = kv.first.as<std::string>(), text = kv.second.as<std::string>();
-        defaults.setting[key] = IsNumber(text) ? json(std::strtod(text.c_str(), nullptr)) : json(text);
-      }
-    }
+    if (const YAML::Node s = d["setting"]) defaults.setting = ReadSetting(s, path, "defaults.setting");
   }
   const YAML::Node claims = fields::Required(root, "claims", path);
   if (!claims.IsSequence()) throw ConfigError(fields::Where(path, claims, "claims") + ": expected a list");
@@ -265,6 +286,7 @@ PaperClaims LoadPaperClaims(const std::string& path_in) {
   const YAML::Node tables = fields::Required(root, "tables", path);
   RefuseUnknown(tables, {"table1", "table3"}, path, "tables.");
   const YAML::Node t1 = fields::Required(tables, "table1", path, "tables.");
+  RefuseUnknown(t1, {"leader", "follower"}, path, "tables.table1.");
   for (const auto& kv : t1) {
     const std::string arm = kv.first.as<std::string>();
     paper.table1[arm] = Cells(kv.second, path, "tables.table1." + arm);
@@ -273,8 +295,12 @@ PaperClaims LoadPaperClaims(const std::string& path_in) {
   RefuseUnknown(t3, {"joints", "controllers"}, path, "tables.table3.");
   const JointVector joints = fields::Vector(fields::Required(t3, "joints", path, "tables.table3."), path, "tables.table3.joints", -1);
   for (int i = 0; i < joints.size(); ++i) paper.table3_joints.push_back(static_cast<int>(joints(i)));
-  for (const auto& kv : fields::Required(t3, "controllers", path, "tables.table3.")) {
-    const std::string c = kv.first.as<std::string>();
+  const YAML::Node controllers = fields::Required(t3, "controllers", path, "tables.table3.");
+  if (!controllers.IsMap())
+    throw ConfigError(fields::Where(path, controllers, "tables.table3.controllers") + ": expected a mapping, found " +
+                      yaml::detail::Describe(controllers));
+  for (const auto& kv : controllers) {
+    const std::string c = kv.first.Scalar();
     paper.table3_controllers.push_back(c);
     RefuseUnknown(kv.second, {"leader", "follower"}, path, "tables.table3.controllers." + c + ".");
     for (const char* arm : {"leader", "follower"}) {

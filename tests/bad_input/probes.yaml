@@ -56,7 +56,6 @@ groups:
     file: models/wam/leader.urdf
     load: urdf
     generic: [xml, size]
-    generic_needs: {binary bytes: open}
     probes:
       - {name: "J1 effort {v}", replace: ['effort="63.0"', 'effort="{v}"'], values: ["-1", "inf", "nan", "1e400", "abc"],
          expect: ["wam_j1", "effort"]}
@@ -79,11 +78,11 @@ groups:
       - {name: J2 of an unknown type, replace: ['<joint name="wam_j2" type="revolute">', '<joint name="wam_j2" type="twisty">'], expect: []}
       - {name: a second root link, replace: ['</robot>', '<link name="orphan"/></robot>'], expect: []}
       # urdfdom's parse time grows faster than the depth: 18237 levels (110 kB) took 16.7 s.
-      - {name: elements nested 18000 deep, nested: ["<visual>", "<a>", "</a>", 18000], expect: ["depth"], needs: open, timeout: 10}
+      - {name: elements nested 18000 deep, nested: ["<visual>", "<a>", "</a>", 18000], expect: ["depth"], timeout: 10}
       - {name: J1 limits far apart but finite, replace: ['lower="-2.6" upper="2.6"', 'lower="-6.2" upper="6.2"'], accept: true,
          why: a wide range that is still finite and ordered}
-  - {kind: urdf, file: models/wam/follower.urdf, load: urdf, generic: [xml], generic_needs: {binary bytes: open}, probes: []}
-  - {kind: urdf, file: models/wam/leader_haptic.urdf, load: urdf, generic: [xml], generic_needs: {binary bytes: open}, probes: []}
+  - {kind: urdf, file: models/wam/follower.urdf, load: urdf, generic: [xml], probes: []}
+  - {kind: urdf, file: models/wam/leader_haptic.urdf, load: urdf, generic: [xml], probes: []}
 
   # --- arm files ------------------------------------------------------------------------------
   - kind: arm
@@ -93,26 +92,26 @@ groups:
     probes:
       - {name: "home[0] = {v}", replace: ["home: [0.0,", "home: [{v},"], values: [.nan, .inf, -.inf, abc, "[1]", "{a: 1}", "1e999", "0x1p3q"],
          expect: [":8: home[0]: expected a", "found"]}
-      - {name: home of 3 values, replace: ["home: [0.0, -2.0, 0.0, 3.13]", "home: [0.0, -2.0, 0.0]"], expect: ["home", "expected 4", "found 3"], needs: open}
-      - {name: home of 5 values, replace: ["home: [0.0, -2.0, 0.0, 3.13]", "home: [0.0, -2.0, 0.0, 3.13, 0.0]"], expect: ["home", "expected 4", "found 5"], needs: open}
-      - {name: home outside the joint limits, replace: ["home: [0.0, -2.0, 0.0, 3.13]", "home: [0.0, -20.0, 0.0, 3.13]"], expect: ["home[1]", "-20"], needs: open}
+      - {name: home of 3 values, replace: ["home: [0.0, -2.0, 0.0, 3.13]", "home: [0.0, -2.0, 0.0]"], expect: ["home", "expected 4", "found 3"]}
+      - {name: home of 5 values, replace: ["home: [0.0, -2.0, 0.0, 3.13]", "home: [0.0, -2.0, 0.0, 3.13, 0.0]"], expect: ["home", "expected 4", "found 5"]}
+      - {name: home outside the joint limits, replace: ["home: [0.0, -2.0, 0.0, 3.13]", "home: [0.0, -20.0, 0.0, 3.13]"], expect: ["home[1]", "-20"]}
       - {name: home as a mapping, replace: ["home: [0.0, -2.0, 0.0, 3.13]", "home: {j1: 0}"], expect: [":8: home: expected a list of numbers, found a mapping"]}
       - {name: no home, drop: "home:", expect: ["home", "missing"]}
       - {name: no urdf, drop: "urdf:", expect: ["urdf", "missing"]}
       - {name: urdf that does not exist, replace: ["urdf: leader.urdf", "urdf: nowhere.urdf"], expect: ["nowhere.urdf"], names: nowhere.urdf}
       - {name: urdf is a folder, replace: ["urdf: leader.urdf", "urdf: ."], expect: ["models/wam/", "not a valid URDF"], names: "models/wam/"}
       - {name: urdf of a number, replace: ["urdf: leader.urdf", "urdf: [1, 2]"], expect: ["urdf", "expected"]}
-      - {name: unknown base link, replace: ["base_link: wam_base", "base_link: wam_bas"], expect: ["wam_bas"], needs: open}
-      - {name: unknown tip link, replace: ["tip_link: wam_tool", "tip_link: wam_toolz"], expect: ["wam_toolz"], needs: open}
-      - {name: tip before base, replace: [["base_link: wam_base", "base_link: wam_tool"], ["tip_link: wam_tool ", "tip_link: wam_base "]], expect: [], needs: open}
-      - {name: controlled joint misspelled, replace: ["wam_j1, wam_j2, wam_j3, wam_j4]", "wam_j1, wam_j2, wam_jj3, wam_j4]"], expect: ["wam_jj3"], needs: open}
-      - {name: controlled joint twice, replace: ["wam_j1, wam_j2, wam_j3, wam_j4]", "wam_j1, wam_j2, wam_j2, wam_j4]"], expect: ["wam_j2"], needs: open}
+      - {name: unknown base link, replace: ["base_link: wam_base", "base_link: wam_bas"], expect: ["wam_bas"]}
+      - {name: unknown tip link, replace: ["tip_link: wam_tool", "tip_link: wam_toolz"], expect: ["wam_toolz"]}
+      - {name: tip before base, replace: [["base_link: wam_base", "base_link: wam_tool"], ["tip_link: wam_tool ", "tip_link: wam_base "]], expect: []}
+      - {name: controlled joint misspelled, replace: ["wam_j1, wam_j2, wam_j3, wam_j4]", "wam_j1, wam_j2, wam_jj3, wam_j4]"], expect: ["wam_jj3"]}
+      - {name: controlled joint twice, replace: ["wam_j1, wam_j2, wam_j3, wam_j4]", "wam_j1, wam_j2, wam_j2, wam_j4]"], expect: ["wam_j2"]}
       - {name: controlled joints as a scalar, replace: ["controlled_joints: [wam_j1, wam_j2, wam_j3, wam_j4]", "controlled_joints: wam_j1"],
          expect: [":6: controlled_joints: expected a list, found 'wam_j1'"]}
       - {name: "locked joint value {v}", replace: ["locked_joints: {}", "locked_joints: {wam_j5: {v}}"], values: [.nan, abc],
          expect: ["locked_joints", "expected"]}
       - {name: locked joint that is controlled, replace: ["locked_joints: {}", "locked_joints: {wam_j2: 0.1}"], expect: ["wam_j2"]}
-      - {name: locked joint that does not exist, replace: ["locked_joints: {}", "locked_joints: {wam_j99: 0.0}"], expect: ["wam_j99"], needs: open}
+      - {name: locked joint that does not exist, replace: ["locked_joints: {}", "locked_joints: {wam_j99: 0.0}"], expect: ["wam_j99"]}
       - {name: misspelled key, replace: ["tip_link:", "tip_lnik:"], expect: ["tip_lnik: unknown key", "did you mean tip_link?"]}
       - {name: "excitation.lower[0] = {v}", replace: ["lower: [-2.3,", "lower: [{v},"], values: [.nan, -.inf, "true"],
          expect: [":14: excitation.lower[0]: expected a", "found"]}
@@ -121,14 +120,14 @@ groups:
       - {name: excitation acceleration zero, replace: ["acceleration: [4.0,", "acceleration: [0.0,"], expect: ["excitation.acceleration[0]"]}
       - {name: excitation bounds of 3, replace: ["lower: [-2.3, -0.9, -2.5, -0.6]", "lower: [-2.3, -0.9, -2.5]"],
          expect: ["excitation.lower: expected 4 values, found 3"]}
-      - {name: a value nested 100000 deep, nested: ["home: ", "[", "]", 100000], expect: [":8:", "not valid YAML"]}
+      - {name: a value nested 100000 deep, nested: ["home: ", "[", "]", 100000], expect: [":8:", "nested 201 deep", "at most 200"]}
       - {name: home of -0, replace: ["home: [0.0,", "home: [-0.0,"], accept: true, why: -0 is zero}
       - {name: home with integer entries, replace: ["home: [0.0, -2.0, 0.0, 3.13]", "home: [0, -2, 0, 3.13]"], accept: true, why: integers are numbers}
       - {name: flow style rewritten as block, replace: ["home: [0.0, -2.0, 0.0, 3.13]", "home:\n  - 0.0\n  - -2.0\n  - 0.0\n  - 3.13"], accept: true,
          why: block and flow lists are the same YAML}
   - {kind: arm, file: models/wam/follower.yaml, load: arm, generic: [yaml],
      probes: [{name: "locked wam_j5 = {v}", replace: ["wam_j5: 0.0", "wam_j5: {v}"], values: [.nan, .inf, "[0]"], expect: ["locked_joints", "expected"]},
-              {name: locked wam_j6 outside its limits, replace: ["wam_j6: 0.0", "wam_j6: 40.0"], expect: ["wam_j6", "40"], needs: open}]}
+              {name: locked wam_j6 outside its limits, replace: ["wam_j6: 0.0", "wam_j6: 40.0"], expect: ["wam_j6", "40"]}]}
   - {kind: arm, file: models/wam/leader_haptic.yaml, load: arm, generic: [yaml], probes: []}
 
   # --- plant files ----------------------------------------------------------------------------
@@ -136,7 +135,7 @@ groups:
     file: models/scenes/teleop_plant.yaml
     load: plant
     generic: [yaml, size]
-    generic_needs: {unknown top-level key: open, duplicate first key: strict, deep nesting: open}
+    generic_needs: {duplicate first key: strict}
     probes:
       - {name: "leader armature[0] = {v}", replace: ["armature: [0.205,", "armature: [{v},"], values: [.nan, .inf, "-0.205", abc, "[]"],
          expect: ["leader.armature[0]"]}
@@ -153,7 +152,7 @@ groups:
       - {name: encoder resolution zero, replace: ["encoder_resolution: [3.6522e-5,", "encoder_resolution: [0,"], accept: true,
          why: zero resolution means an exact encoder (the ideal plant)}
       - {name: torque noise negative, replace: ["torque_noise: [0.016,", "torque_noise: [-0.016,"], expect: ["leader.torque_noise[0]"]}
-      - {name: no leader block, replace: ["leader:\n", "leadr:\n"], expect: ["leadr"], needs: open}
+      - {name: no leader block, replace: ["leader:\n", "leadr:\n"], expect: ["leadr: unknown key", "did you mean leader?"]}
       - {name: misspelled key in a block, replace: ["  viscous: [0.548", "  viscuos: [0.548"], expect: ["leader.viscuos: unknown key", "did you mean viscous?"]}
       - {name: stiction below coulomb, replace: ["stiction: [1.5125,", "stiction: [0.5,"], expect: ["leader.stiction[0]"]}
   - {kind: plant, file: models/scenes/teleop_plant.yaml, load: plant, generic: [], probes: [
@@ -189,7 +188,7 @@ groups:
   - {kind: scene, file: models/scenes/hard_contact.yaml, load: scene, generic: [yaml], probes: []}
   - {kind: scene, file: models/scenes/teleop_haptic.yaml, load: scene, generic: [yaml], probes: []}
   - {kind: plant, file: models/scenes/teleop_plant.yaml, load: plant, generic: [], probes: [
-       {name: a third arm block, append: "\nthird:\n  armature: [1, 1, 1, 1]\n", expect: ["third"], needs: open}]}
+       {name: a third arm block, append: "\nthird:\n  armature: [1, 1, 1, 1]\n", expect: ["third"]}]}
 
   # --- scenario files -------------------------------------------------------------------------
   - kind: scenario

@@ -77,13 +77,11 @@ const char* Name(Kind k) {
 }
 bool MustRefuse(Kind k) { return k == Kind::kNonFinite || k == Kind::kWrongType || k == Kind::kDuplicate || k == Kind::kTypo; }
 
-// Silent accepts found by this fuzz in loaders that no part of issue 12 changes: reported as
-// open findings (printed, not failed) until fixed. The paper's claims file (scenarios/claims.cc)
-// is read without the archive: a key given twice, a misspelled key, and a non-number in a
-// claim's `setting:` load.
-bool OpenFinding(const std::string& loader, Kind k) {
-  return loader == "claims" && (k == Kind::kDuplicate || k == Kind::kTypo || k == Kind::kNonFinite || k == Kind::kWrongType);
-}
+// Silent accepts found by this fuzz in loaders that no part of issue 12 had changed, reported as
+// open findings (printed, not failed) until fixed. None is left: the paper's claims file, read
+// without the archive, now refuses a key given twice, a misspelled key and a wrong-typed or
+// non-number setting (scenarios/claims.cc). Kept so that a new one can be listed here.
+bool OpenFinding(const std::string& /*loader*/, Kind /*k*/) { return false; }
 
 struct Mutation {
   Kind kind;

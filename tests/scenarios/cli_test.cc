@@ -160,9 +160,10 @@ TEST(Cli, LockedAndOmittedJointsAreStatedNotAssumed) {
     EXPECT_EQ(S4c("model info " + ModelFile(arm)).code, 0) << arm;
 }
 
-TEST(Cli, RunReportsTheSupervisorsFaults) {
-  // A home pose far outside J2's limits: the hold controller's supervisor faults on the first
-  // cycle, and `s4c run` says so in its metrics, its report and its exit code.
+TEST(Cli, RunRefusesAHomeOutsideTheJointLimits) {
+  // A home pose far outside J2's limits is refused when the arm file is read, naming the arm
+  // file's line, before any run starts (it used to reach the hold controller, whose supervisor
+  // faulted on the first cycle).
   const fs::path dir = TempDir("run_fault");
   std::ifstream arm_in(ModelFile("wam/leader.yaml"));
   std::string arm((std::istreambuf_iterator<char>(arm_in)), {});
@@ -176,15 +177,12 @@ TEST(Cli, RunReportsTheSupervisorsFaults) {
                                     << ModelFile("wam/follower.yaml") << ", include: follower_arm.xml}\n";
   const Result r = S4c("run --scene " + (dir / "scene.yaml").string() + " --duration 0.2 --width 32 --height 32 --out " +
                        (dir / "out").string());
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("first fault: leader: position limit at joint 2, t = 0.000 s"), std::string::npos) << r.out;
-  const auto metrics = nlohmann::json::parse(std::ifstream(dir / "out" / "metrics.json"));
-  EXPECT_EQ(metrics["faults"].get<int>(), 100);
-  EXPECT_NE(metrics["fault_description"].get<std::string>().find("position limit at joint 2"), std::string::npos);
-  std::ifstream report_in(dir / "out" / "report.md");
-  const std::string report((std::istreambuf_iterator<char>(report_in)), {});
-  EXPECT_NE(report.find("First fault (the safety supervisor of the arm sides): leader: position limit"), std::string::npos)
-      << report;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find((dir / "leader.yaml").string() +
+                       ":8: home[1]: expected a position within wam_j2's limits [-2, 2] rad, found -20"),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(dir / "out" / "metrics.json"));
 }
 
 TEST(Cli, AMistypedCommandIsNamedWithTheCommands) {

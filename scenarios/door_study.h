@@ -162,7 +162,9 @@ struct DoorLog {
 /// force on the follower per body part: upper_arm, forearm, end_effector, base), hand_force,
 /// hand_position, hand_target (world frame), phase (waypoint index), hand_power (F . v).
 /// Room for `rows` rows, spilling (Log::ReserveSpilling): its owner calls Spill between cycles.
-Log MakeDoorLog(std::size_t rows);
+/// `run` names the run and `duration` is its length [s] (< 0: rows x 2 ms) for the up-front
+/// refusal of a log that would not fit (ReserveSpillingLog in scenarios/memory.h).
+Log MakeDoorLog(std::size_t rows, const std::string& run = "door run", double duration = -1);
 
 struct DoorMetrics {
   std::string controller;

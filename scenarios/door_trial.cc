@@ -6,6 +6,7 @@
 #include <s4c/controller/model/dynamics.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/format.h>
+#include <s4c/scenarios/memory.h>
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/controller/io/yaml_fields.h>
 #include <s4c/sim/offscreen_renderer.h>
@@ -155,7 +156,7 @@ MappedPlan MapPlanToLeader(const DoorStudyConfig& config, sim::World& world) {
   return plan;
 }
 
-Log MakeDoorLog(std::size_t rows) {
+Log MakeDoorLog(std::size_t rows, const std::string& run, double duration) {
   Log log;
   log.AddScalar("t", "s", "time at the start of the cycle");
   log.AddJoints("q_l", "rad", 4, "leader joint positions (true)");
@@ -177,7 +178,7 @@ Log MakeDoorLog(std::size_t rows) {
   log.AddScalar("hand_power", "W", "power of the operator on the hand, F . v + M . w");
   log.AddJoints("sat_l", "1", 4, "1 where the leader's supervisor clamped the joint's torque at its limit this cycle");
   log.AddJoints("sat_f", "1", 4, "1 where the follower's supervisor clamped the joint's torque at its limit this cycle");
-  log.ReserveSpilling(rows);
+  ReserveSpillingLog(&log, rows, run, duration < 0 ? 0.002 * static_cast<double>(rows) : duration);
   return log;
 }
 
@@ -334,7 +335,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   log.controller = controller;
   log.door = door.Describe();
   const std::size_t cycles = static_cast<std::size_t>(std::lround(config.duration / world.control_period()));
-  log.log = MakeDoorLog(cycles);  // preallocated: the loop allocates only when it renders
+  log.log = MakeDoorLog(cycles, "door: " + controller, config.duration);  // preallocated: the loop allocates only when it renders
   // The log keeps one chunk in memory; the loop below spills it between cycles.
   DoorHooks hooks(config, world, door, system, plan, hand, log);
   if (!render.out_dir.empty()) {

@@ -145,7 +145,9 @@ struct TrialLog {
 /// estimates: minus the leader's, the follower's), tau_h_true, tau_e_true, scale (the kitchen
 /// scale's reading, 0.1 g resolution [N]), sat_l, sat_f (1 where the side's supervisor clamped
 /// the joint's torque); `dof` joints, room for `rows` cycles.
-Log MakeTrialLog(int dof, std::size_t rows);
+/// `run` names the run and `duration` is its length [s] (< 0: rows x 2 ms) for the up-front
+/// refusal of a log that would not fit (ReserveLog in scenarios/memory.h).
+Log MakeTrialLog(int dof, std::size_t rows, const std::string& run = "a trial", double duration = -1);
 
 /// Per-joint metrics of one trial.
 struct TrialMetrics {

@@ -1,5 +1,7 @@
 #include <s4c/scenarios/hold_run.h>
 
+#include <s4c/scenarios/memory.h>
+
 #include <chrono>
 #include <cmath>
 
@@ -11,7 +13,9 @@ HoldLog::HoldLog(int dof, std::size_t capacity) {
   dq_true_ = log_.AddJoints("dq_true", "rad/s", dof, "true joint velocities");
   tau_applied_ = log_.AddJoints("tau_applied", "N m", dof, "torque the drives applied (saturated, quantized, noise)");
   tau_contact_ = log_.AddJoints("tau_contact_true", "N m", dof, "joint torques of all contact forces on the arm");
-  log_.ReserveSpilling(capacity);
+  sat_ = log_.AddJoints("sat", "1", dof, "1 where the supervisor clamped the joint's torque at its limit this cycle");
+  flags_ = JointVector::Zero(dof);
+  ReserveSpillingLog(&log_, capacity, "run: hold", 0.002 * static_cast<double>(capacity));
 }
 
 void HoldLog::Record(const RunLoop& loop, int i, const sim::SimArm& arm) noexcept {
@@ -21,6 +25,8 @@ void HoldLog::Record(const RunLoop& loop, int i, const sim::SimArm& arm) noexcep
   log_.Set(dq_true_, arm.TrueDq());
   log_.Set(tau_applied_, arm.AppliedTorque());
   log_.Set(tau_contact_, arm.TrueContactTorque());
+  SaturationFlags(loop.arm(i).controller->saturated_joints(), static_cast<int>(flags_.size()), &flags_);
+  log_.Set(sat_, flags_);
 }
 
 HoldControllers::HoldControllers(sim::World& world) : world_(world) {
@@ -69,9 +75,13 @@ HoldRunResult RunHold(sim::World& world, double duration, std::vector<HoldLog>* 
   HoldControllers controllers(world);
   std::vector<JointVector> q_ref;
   HoldRunResult result;
+  // Saturated cycles per arm and joint, counted here rather than read back from the logs so an
+  // unlogged run reports them too.
+  std::vector<Eigen::VectorXd> saturated;
   for (int i = 0; i < world.arm_count(); ++i) {
     q_ref.push_back(world.arm(i).TrueQ());
     result.max_error.push_back(JointVector::Zero(world.arm(i).dof()));
+    saturated.push_back(Eigen::VectorXd::Zero(world.arm(i).dof()));
   }
   const long cycles = std::lround(duration / world.control_period());
   const long per_second = std::lround(1.0 / world.control_period());
@@ -81,8 +91,12 @@ HoldRunResult RunHold(sim::World& world, double duration, std::vector<HoldLog>* 
     controllers.Cycle(logs);
     if (logs)
       for (HoldLog& log : *logs) log.Spill();
-    for (int i = 0; i < world.arm_count(); ++i)
+    for (int i = 0; i < world.arm_count(); ++i) {
       result.max_error[i] = result.max_error[i].cwiseMax((world.arm(i).TrueQ() - q_ref[i]).cwiseAbs());
+      const std::uint32_t mask = controllers.controller(i).saturated_joints();
+      for (Eigen::Index j = 0; j < saturated[i].size(); ++j)
+        if (mask & (1u << j)) saturated[i](j) += 1;
+    }
     if (progress && (c + 1) % per_second == 0) progress(static_cast<double>(c + 1) / cycles);
   }
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -90,6 +104,12 @@ HoldRunResult RunHold(sim::World& world, double duration, std::vector<HoldLog>* 
   result.faults = static_cast<int>(controllers.loop().faulted_cycles());
   result.first_fault = controllers.loop().DescribeFirstFault();
   result.warnings = world.warning_count();
+  for (const Eigen::VectorXd& n : saturated) {
+    SaturationTime s;
+    s.seconds = n * world.control_period();
+    s.fraction = cycles > 0 ? Eigen::VectorXd(n / static_cast<double>(cycles)) : Eigen::VectorXd(Eigen::VectorXd::Zero(n.size()));
+    result.saturation.push_back(s);
+  }
   return result;
 }
 

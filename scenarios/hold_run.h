@@ -6,6 +6,7 @@
 #include <s4c/controller/run/log.h>
 #include <s4c/controller/run/run_loop.h>
 #include <s4c/controller/teleop/joint_hold.h>
+#include <s4c/scenarios/scoring.h>
 #include <s4c/sim/lockstep_clock.h>
 #include <s4c/sim/world.h>
 
@@ -16,7 +17,7 @@
 namespace s4c::scenarios {
 
 /// Per arm of a hold run: the loop's arm channels plus the sim's truth (q_true, dq_true,
-/// tau_applied, tau_contact_true), one row per cycle. The log spills to a temporary file in
+/// tau_applied, tau_contact_true) and sat (the supervisor's saturated joints), one row per cycle. The log spills to a temporary file in
 /// chunks (Log::ReserveSpilling), so its memory does not grow with `capacity`.
 class HoldLog {
  public:
@@ -31,7 +32,8 @@ class HoldLog {
  private:
   Log log_;
   ArmChannels arm_;
-  int q_true_ = -1, dq_true_ = -1, tau_applied_ = -1, tau_contact_ = -1;
+  int q_true_ = -1, dq_true_ = -1, tau_applied_ = -1, tau_contact_ = -1, sat_ = -1;
+  JointVector flags_;
 };
 
 /// The controllers of a hold run, one per arm, each with its own model loaded from the arm's
@@ -44,6 +46,8 @@ class HoldControllers {
   /// worst Status. Real-time safe.
   Status Cycle(std::vector<HoldLog>* logs = nullptr) noexcept;
   RunLoop& loop() noexcept { return *loop_; }
+  /// Arm `i`'s controller (in the scene's order).
+  const JointHoldController& controller(int i) const { return *controllers_[i]; }
 
  private:
   sim::World& world_;
@@ -60,6 +64,9 @@ struct HoldRunResult {
   int faults = 0;                      ///< cycles that returned kFault (a fault latches: every cycle after it)
   std::string first_fault;             ///< RunLoop::DescribeFirstFault, "" without a fault
   int warnings = 0;                    ///< MuJoCo warnings
+  /// Per arm: how long the supervisor clamped each joint's torque at its limit (kLimit),
+  /// counted every cycle whether or not the run is logged.
+  std::vector<SaturationTime> saturation;
 };
 
 /// Runs HoldControllers for `duration` seconds, recording every cycle into `logs` (one per arm,

@@ -6,6 +6,7 @@
 #include <s4c/controller/teleop/joint_hold.h>
 #include <s4c/sim/lockstep_clock.h>
 #include <s4c/scenarios/config.h>
+#include <s4c/scenarios/memory.h>
 #include <s4c/scenarios/scoring.h>
 
 #include <Eigen/Cholesky>
@@ -50,7 +51,7 @@ void IdentificationConfig::Validate() const {
                          FormatNumber(excitation.max_seconds));
 }
 
-Log MakeIdentLog(int n, std::size_t rows) {
+Log MakeIdentLog(int n, std::size_t rows, const std::string& run, double duration) {
   Log log;
   log.AddScalar("t", "s", "time of the measurement");
   log.AddJoints("q", "rad", n, "measured joint positions");
@@ -61,7 +62,7 @@ Log MakeIdentLog(int n, std::size_t rows) {
   log.AddJoints("ddq_true", "rad/s^2", n, "true joint accelerations at the start of the period");
   log.AddJoints("tau_applied", "N m", n, "torque the drives applied");
   log.AddJoints("tau_contact_true", "N m", n, "joint torques of contact forces (should stay zero)");
-  log.Reserve(rows);
+  ReserveLog(&log, rows, run, duration < 0 ? 0.002 * static_cast<double>(rows) : duration);
   return log;
 }
 
@@ -150,7 +151,7 @@ Log CollectLog(sim::World& world, const std::string& arm_name, const FourierTraj
   sim::LockstepClock clock(world);
   RunLoop loop(std::move(arms), clock);
   const long cycles = std::lround(duration / world.control_period());
-  Log log = MakeIdentLog(arm.dof(), static_cast<std::size_t>(cycles));
+  Log log = MakeIdentLog(arm.dof(), static_cast<std::size_t>(cycles), "identify: arm '" + arm_name + "'", duration);
   IdentHooks hooks(log, arm, target);
   for (long c = 0; c < cycles; ++c) {
     loop.Cycle(&hooks);

@@ -48,7 +48,9 @@ struct IdentData {
 /// The log of an identification run, one row per control cycle: channels `t`, `q`, `dq` and
 /// `tau` (the command as the drives took it) as a WAM logs them, and the sim's truth `q_true`,
 /// `dq_true`, `ddq_true` (at the period's start), `tau_applied`, `tau_contact_true`.
-Log MakeIdentLog(int dof, std::size_t rows);
+/// `run` names the run and `duration` is its length [s] (< 0: rows x 2 ms) for the up-front
+/// refusal of a log that would not fit (ReserveLog in scenarios/memory.h).
+Log MakeIdentLog(int dof, std::size_t rows, const std::string& run = "identification", double duration = -1);
 
 /// Tracks `trajectory` on arm `arm` of `world` for `duration` seconds through the run loop (the
 /// other arms hold still) and logs every cycle (MakeIdentLog). Throws if the arm faults.

@@ -1,16 +1,39 @@
 #include <s4c/scenarios/memory.h>
 
+#include <s4c/controller/common.h>
+
 #include <cstdio>
 #include <fstream>
 #include <string>
 
 #include <sys/resource.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
+
+#include <cstdlib>
+#include <utility>
 
 namespace s4c::scenarios {
 namespace {
 
 std::string Mb(std::size_t bytes) { return bytes ? std::to_string((bytes + 500000) / 1000000) + " MB" : "an unknown amount"; }
+
+std::function<MachineRoom(const std::string&)>& RoomProbe() {
+  static std::function<MachineRoom(const std::string&)> probe;
+  return probe;
+}
+
+std::size_t RowBytes(const Log& log) {
+  std::size_t columns = 0;
+  for (int c = 0; c < log.channel_count(); ++c) columns += static_cast<std::size_t>(log.width(c));
+  return columns * sizeof(double);
+}
+
+std::string Megabytes(double bytes) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.0f MB", bytes / 1e6);
+  return b;
+}
 
 }  // namespace
 
@@ -49,6 +72,59 @@ std::string OutOfMemoryMessage(const std::string& what) {
   return "out of memory while " + what + " (peak resident " + Mb(PeakResidentBytes()) + "; this machine has " +
          Mb(PhysicalMemoryBytes()) + ", " + Mb(AvailableMemoryBytes()) +
          " available now); shorten --duration, run fewer trials or controllers, or free memory";
+}
+
+MachineRoom ProbeMachineRoom(const std::string& spill_dir) {
+  if (RoomProbe()) return RoomProbe()(spill_dir);
+  MachineRoom room;
+  room.memory_available = AvailableMemoryBytes();
+  struct statvfs fs {};
+  if (!spill_dir.empty() && ::statvfs(spill_dir.c_str(), &fs) == 0)
+    room.disk_free = static_cast<std::size_t>(fs.f_bavail) * static_cast<std::size_t>(fs.f_frsize);
+  return room;
+}
+
+void SetMachineRoomProbe(std::function<MachineRoom(const std::string&)> probe) { RoomProbe() = std::move(probe); }
+
+std::string SpillFolder(const std::string& dir) {
+  if (!dir.empty()) return dir;
+  const char* tmp = std::getenv("TMPDIR");
+  return tmp && *tmp ? std::string(tmp) : std::string("/tmp");
+}
+
+std::string LogFitsMessage(const std::string& run, double duration, std::size_t rows, std::size_t row_bytes,
+                           std::size_t chunk_rows, const std::string& spill_folder, const MachineRoom& room) {
+  const bool spills = chunk_rows > 0 && rows > chunk_rows;
+  const double all = static_cast<double>(rows) * static_cast<double>(row_bytes);
+  const double memory = kLogReadBackFactor * (spills ? static_cast<double>(chunk_rows) * static_cast<double>(row_bytes) : all);
+  char d[64];
+  std::snprintf(d, sizeof d, "%.6g s", duration);
+  const std::string what = run + ": " + d + " (" + std::to_string(rows) + " log rows of " + std::to_string(row_bytes) + " bytes)";
+  if (room.memory_available > 0 && memory > kLogMemoryShare * static_cast<double>(room.memory_available))
+    return what + " needs an estimated " + Megabytes(memory) + " of memory (" +
+           (spills ? "one chunk of rows" : "rows x columns x 8 bytes") + ", x" + std::to_string(static_cast<int>(kLogReadBackFactor)) +
+           " for reading it back); this machine has " + Megabytes(static_cast<double>(room.memory_available)) +
+           " available (MemAvailable) and a run may use " + std::to_string(static_cast<int>(100 * kLogMemoryShare)) +
+           " % of it; shorten --duration or free memory";
+  if (spills && room.disk_free > 0 && all > kSpillDiskShare * static_cast<double>(room.disk_free))
+    return what + " needs an estimated " + Megabytes(all) + " of disk for its spilled log (rows x columns x 8 bytes) in " +
+           spill_folder + ", which has " + Megabytes(static_cast<double>(room.disk_free)) + " free and a run may fill " +
+           std::to_string(static_cast<int>(100 * kSpillDiskShare)) + " % of it; shorten --duration or set TMPDIR to a folder with room";
+  return "";
+}
+
+void ReserveLog(Log* log, std::size_t rows, const std::string& run, double duration) {
+  const std::string refused = LogFitsMessage(run, duration, rows, RowBytes(*log), 0, "", ProbeMachineRoom(""));
+  if (!refused.empty()) throw ConfigError(refused);
+  log->Reserve(rows);
+}
+
+void ReserveSpillingLog(Log* log, std::size_t rows, const std::string& run, double duration, std::size_t chunk_rows,
+                        const std::string& dir) {
+  const std::string folder = SpillFolder(dir);
+  const std::string refused = LogFitsMessage(run, duration, rows, RowBytes(*log), chunk_rows, folder, ProbeMachineRoom(folder));
+  if (!refused.empty()) throw ConfigError(refused);
+  log->ReserveSpilling(rows, chunk_rows, dir);
 }
 
 }  // namespace s4c::scenarios

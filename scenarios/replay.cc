@@ -5,6 +5,7 @@
 #include <s4c/scenarios/bilateral.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/format.h>
+#include <s4c/scenarios/memory.h>
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/scenarios/scoring.h>
 
@@ -79,7 +80,7 @@ class ReplayHooks final : public LoopHooks {
   JointVector flags_;
 };
 
-Log MakeReplayTrace(int n, std::size_t rows) {
+Log MakeReplayTrace(int n, std::size_t rows, double duration) {
   Log log;
   log.AddScalar("t", "s", "time of the log row");
   log.AddJoints("q_f_log", "rad", n, "follower q as logged (the leader's 'desired': as the leader received it)");
@@ -91,7 +92,8 @@ Log MakeReplayTrace(int n, std::size_t rows) {
   log.AddScalar("compared", "1", "1: the simulated follower had been heard (the row is compared)");
   log.AddScalar("contact", "1", "1: the row lies in a contact segment (rule in report.md)");
   log.AddJoints("sat_f", "1", n, "1 where the simulated follower's supervisor clamped the joint's torque at its limit");
-  log.Reserve(rows);
+  // The played log is in memory already; the trace is as long again.
+  ReserveLog(&log, rows, "replay", duration);
   return log;
 }
 
@@ -261,7 +263,7 @@ ReplayResult RunReplay(const ReplayOptions& options, const std::function<void(do
   // Contact is known only after the run (the rule compares the logged estimate with the
   // simulated one); the hooks record zeros and the flags are filled in below.
   std::vector<char> contact(log.rows(), 0);
-  r.trace = MakeReplayTrace(log.config.dof, static_cast<std::size_t>(log.rows()));
+  r.trace = MakeReplayTrace(log.config.dof, static_cast<std::size_t>(log.rows()), static_cast<double>(log.rows()) / log.config.rate);
   ReplayHooks hooks(world, player, log, contact, r.trace);
   const std::uint64_t every = static_cast<std::uint64_t>(std::lround(5.0 * log.config.rate));
   system.loop().Run(static_cast<std::uint64_t>(log.rows()), &hooks,

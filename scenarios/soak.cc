@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -167,16 +168,30 @@ void Absorb(SoakRun* run, const EnergyMeter& m) {
   run->max_position_error = std::max(run->max_position_error, m.max_error);
 }
 
-// `what`: the episode's own settings (a door episode's hand), for the summary.
-void NoteFault(SoakRun* run, const Bilateral& system, double t0, const std::string& what = "") {
+// `fault`: the episode, its start and (a door episode's) hand, filled in with the description.
+void NoteFault(SoakRun* run, const Bilateral& system, SoakFault fault) {
   if (system.loop().faulted_cycles() == 0) return;
-  ++run->faulted_episodes;
-  if (run->first_fault.empty())
-    run->first_fault = "episode " + std::to_string(run->episodes) + " (started at " + Num(t0, 4) + " s of the run" +
-                       what + "): " + system.loop().DescribeFirstFault();
+  fault.episode = run->episodes;
+  fault.description = system.loop().DescribeFirstFault();
+  NoteSoakFault(run, fault);
+}
+
+std::string HandText(const SoakFault& f) {
+  if (!std::isfinite(f.hand_stiffness)) return "";
+  return "; hand K " + Num(f.hand_stiffness, 4) + " N/m, D " + Num(f.hand_damping, 3) + " N s/m, m " +
+         Num(f.hand_mass, 3) + " kg";
 }
 
 }  // namespace
+
+void NoteSoakFault(SoakRun* run, const SoakFault& fault) {
+  ++run->faulted_episodes;
+  if (run->first_fault.empty())
+    run->first_fault = "episode " + std::to_string(fault.episode) + " (started at " + Num(fault.start, 4) +
+                       " s of the run" + HandText(fault) + "): " + fault.description;
+  if (run->faults.size() < kSoakListedFaults) run->faults.push_back(fault);
+  else ++run->unlisted_faults;
+}
 
 double ResidentMegabytes() {
   std::ifstream f("/proc/self/statm");
@@ -261,7 +276,8 @@ SoakResult RunSoak(const SoakOptions& o, const std::function<void(double, const 
           Absorb(&run, hooks.meter);
           run.max_operator_torque = std::max(run.max_operator_torque, hooks.max_tau());
           run.mujoco_warnings += world.warning_count();
-          NoteFault(&run, system, t);
+          const double nan = std::numeric_limits<double>::quiet_NaN();
+          NoteFault(&run, system, {0, t, nan, nan, nan, ""});
           t += static_cast<double>(ran) * T;
           if (ran == 0) break;
         } else {
@@ -317,9 +333,7 @@ SoakResult RunSoak(const SoakOptions& o, const std::function<void(double, const 
           run.door_angles.emplace_back(plan_angle, door.angle());
           Absorb(&run, hooks.meter);
           run.mujoco_warnings += world.warning_count();
-          NoteFault(&run, system, t,
-                    "; hand K " + Num(c.hand.stiffness, 4) + " N/m, D " + Num(c.hand.damping, 3) + " N s/m, m " +
-                        Num(c.hand.mass, 3) + " kg");
+          NoteFault(&run, system, {0, t0, c.hand.stiffness, c.hand.damping, c.hand.mass, ""});
           t += static_cast<double>(ran) * T;
           // A fault ends an episode early; the next starts a new door.
           if (ran == 0) break;
@@ -347,8 +361,19 @@ nlohmann::json SoakJson(const SoakResult& r) {
   for (const SoakRun& s : r.runs) {
     nlohmann::json angles = nlohmann::json::array();
     for (const auto& [a, b] : s.door_angles) angles.push_back({a, b});
+    nlohmann::json faults = nlohmann::json::array();
+    for (const SoakFault& f : s.faults) {
+      nlohmann::json jf = {{"episode", f.episode}, {"start_s", f.start}, {"description", f.description}};
+      // Free motion has no hand: null rather than NaN, which JSON cannot hold.
+      if (std::isfinite(f.hand_stiffness))
+        jf["hand"] = {{"stiffness", f.hand_stiffness}, {"damping", f.hand_damping}, {"mass", f.hand_mass}};
+      else
+        jf["hand"] = nullptr;
+      faults.push_back(jf);
+    }
     runs.push_back({{"part", s.part}, {"controller", s.controller}, {"simulated_seconds", s.simulated_seconds},
                     {"episodes", s.episodes}, {"faulted_episodes", s.faulted_episodes}, {"first_fault", s.first_fault},
+                    {"faults", faults}, {"unlisted_faults", s.unlisted_faults},
                     {"min_energy", s.min_energy}, {"final_energy", s.final_energy},
                     {"mujoco_warnings", s.mujoco_warnings}, {"max_position_error", s.max_position_error},
                     {"max_operator_torque", s.max_operator_torque}, {"door_angles", angles},
@@ -387,10 +412,23 @@ std::string SoakMarkdown(const nlohmann::json& j) {
       << Num(r["max_position_error"].get<double>(), 3) << " | " << (r["passed"].get<bool>() ? "yes" : "**no**") << " |\n";
   }
   s << "\n";
-  for (const auto& r : j["runs"])
-    if (!r["first_fault"].get<std::string>().empty())
-      s << "- first fault of " << r["part"].get<std::string>() << "/" << r["controller"].get<std::string>() << ": "
-        << r["first_fault"].get<std::string>() << "\n";
+  for (const auto& r : j["runs"]) {
+    const auto& faults = r["faults"];
+    if (faults.empty()) continue;
+    s << "\nFaulted episodes of " << r["part"].get<std::string>() << "/" << r["controller"].get<std::string>() << " ("
+      << r["faulted_episodes"].get<int>() << "):\n\n"
+      << "| episode | started [s] | hand K [N/m] | hand D [N s/m] | hand m [kg] | fault |\n|---|---|---|---|---|---|\n";
+    for (const auto& f : faults) {
+      const auto& h = f["hand"];
+      auto hand = [&](const char* k, int digits) { return h.is_object() ? Num(h[k].get<double>(), digits) : std::string("-"); };
+      s << "| " << f["episode"].get<int>() << " | " << Num(f["start_s"].get<double>(), 5) << " | " << hand("stiffness", 4)
+        << " | " << hand("damping", 3) << " | " << hand("mass", 3) << " | " << f["description"].get<std::string>() << " |\n";
+    }
+    if (r["unlisted_faults"].get<int>() > 0)
+      s << "\n" << r["unlisted_faults"].get<int>() << " more faulted episodes not listed (the first " << faults.size()
+        << " are).\n";
+  }
+  s << "\n";
   for (const auto& r : j["runs"]) {
     if (r["door_angles"].empty()) continue;
     double lo = 1e9, hi = -1e9, drop = 0;

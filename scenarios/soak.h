@@ -49,6 +49,21 @@ struct SoakOptions {
   void Validate() const;
 };
 
+/// One faulted episode of a soak run.
+struct SoakFault {
+  int episode = 0;          ///< 1-based, in the run
+  double start = 0;         ///< when the episode started, in the run's simulated time [s]
+  /// The operator hand of a door episode: stiffness [N/m], damping [N s/m], mass [kg]; NaN for
+  /// free motion, which has no hand model.
+  double hand_stiffness = 0, hand_damping = 0, hand_mass = 0;
+  std::string description;  ///< RunLoop::DescribeFirstFault of the episode
+};
+
+/// Faulted episodes a run lists in soak.json and soak.md; the rest are counted. A run that
+/// faults every few seconds for hours would otherwise write a summary of millions of lines,
+/// and the first 100 already show the pattern (the hands' ranges, the joint, the time).
+constexpr std::size_t kSoakListedFaults = 100;
+
 /// One (part, controller) of a soak.
 struct SoakRun {
   std::string part, controller;
@@ -56,6 +71,9 @@ struct SoakRun {
   int episodes = 0;            ///< worlds built (door episodes; free motion: 1 + restarts after a fault)
   int faulted_episodes = 0;
   std::string first_fault;     ///< RunLoop::DescribeFirstFault of the first faulted episode
+  /// Every faulted episode, in order, up to kSoakListedFaults (NoteSoakFault).
+  std::vector<SoakFault> faults;
+  int unlisted_faults = 0;     ///< faulted episodes past kSoakListedFaults
   double min_energy = 0;       ///< lowest E(t) of any episode [J] (each starts at 0)
   double final_energy = 0;     ///< E at the end of the last episode [J]
   int mujoco_warnings = 0;
@@ -71,6 +89,10 @@ struct SoakRun {
   double upper_arm_touch_after_plan = -1;
   bool passed(double energy_bound) const { return faulted_episodes == 0 && min_energy > -energy_bound && mujoco_warnings == 0; }
 };
+
+/// Counts a faulted episode of `run` and lists it while fewer than kSoakListedFaults are
+/// (first_fault keeps the first's one-line summary).
+void NoteSoakFault(SoakRun* run, const SoakFault& fault);
 
 struct SoakResult {
   SoakOptions options;

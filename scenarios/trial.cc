@@ -6,6 +6,7 @@
 
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/group_log.h>
+#include <s4c/scenarios/memory.h>
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/controller/io/yaml_fields.h>
 #include <s4c/sim/offscreen_renderer.h>
@@ -55,7 +56,7 @@ void AddTrialWeight(const ExperimentConfig& config, int magnitude, sim::ArmSetup
   leader->payloads.push_back(p);
 }
 
-Log MakeTrialLog(int n, std::size_t rows) {
+Log MakeTrialLog(int n, std::size_t rows, const std::string& run, double duration) {
   Log log;
   log.AddScalar("t", "s", "time at the start of the cycle");
   log.AddJoints("q_l", "rad", n, "leader joint positions (true)");
@@ -69,7 +70,7 @@ Log MakeTrialLog(int n, std::size_t rows) {
   log.AddScalar("scale", "N", "kitchen-scale reading, 0.1 g resolution (hard contact; 0 otherwise)");
   log.AddJoints("sat_l", "1", n, "1 where the leader's supervisor clamped the joint's torque at its limit this cycle");
   log.AddJoints("sat_f", "1", n, "1 where the follower's supervisor clamped the joint's torque at its limit this cycle");
-  log.Reserve(rows);
+  ReserveLog(&log, rows, run, duration < 0 ? 0.002 * static_cast<double>(rows) : duration);
   return log;
 }
 
@@ -173,7 +174,10 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
   Bilateral system(world, MakeBilateralConfig(config, controller));
   const std::size_t cycles = static_cast<std::size_t>(std::lround(config.duration / world.control_period()));
   TrialLog out;
-  out.log = MakeTrialLog(world.arm("leader").dof(), cycles);
+  out.log = MakeTrialLog(world.arm("leader").dof(), cycles,
+                         "evaluate " + config.name + ": trial " + controller + " m" + std::to_string(magnitude) + " t" +
+                             std::to_string(trial),
+                         config.duration);
   TrialHooks hooks(config, magnitude, trial, world, system, out.log);
   if (config.group_log_dir.empty()) {
     system.loop().Run(cycles, &hooks);

@@ -38,6 +38,8 @@ class JointHoldController final : public Controller {
   Status Update(const ArmState& state, const Message* in, JointVector* tau, Message* out) noexcept override;
   Fault fault() const noexcept override { return fault_; }
   int fault_joint() const noexcept override { return fault_joint_; }
+  /// The supervisor's saturated() of the last Update (0 without a supervisor).
+  std::uint32_t saturated_joints() const noexcept override { return supervisor_ ? supervisor_->saturated() : 0; }
   const JointVector& reference() const noexcept { return q_ref_; }
   /// New reference pose [rad] (size dof). Real-time safe.
   void set_reference(const JointVector& q_ref) noexcept { q_ref_ = q_ref; }

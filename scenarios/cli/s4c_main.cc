@@ -558,9 +558,21 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
     WriteCsv(logs[i].log(), csv);
     metrics["arms"][name]["max_hold_error_rad"] = JsonArray(result.max_error[i]);
     metrics["arms"][name]["log"] = name + ".csv";
+    // Keyed by arm name, as SaturationJson keys its leader and follower, so SaturatedJoints reads it.
+    const SaturationTime& sat = result.saturation[i];
+    metrics["saturation"][name] = {{"fraction", JsonArray(sat.fraction)}, {"seconds", JsonArray(sat.seconds)}};
     const bool ok = result.max_error[i].maxCoeff() < 1e-3;
     all_ok = all_ok && ok;
-    table += "| " + name + " | " + Nums(result.max_error[i] * 1e3, 3, 'f') + " | " + (ok ? "yes" : "**no**") + " |\n";
+    table += "| " + name + " | " + Nums(result.max_error[i] * 1e3, 3, 'f') + " | " + Nums(sat.seconds, 4) + " | " +
+             (ok ? "yes" : "**no**") + " |\n";
+  }
+  std::string saturated;  // every arm's joints above the reporting fraction, in joint order
+  for (int i = 0; i < world.arm_count(); ++i) {
+    const SaturationTime& sat = result.saturation[i];
+    for (Eigen::Index j = 0; j < sat.fraction.size(); ++j)
+      if (sat.fraction(j) > kSaturationReportFraction)
+        saturated += (saturated.empty() ? "" : ", ") + world.arm(i).name() + " J" + std::to_string(j + 1) + " " +
+                     Num(100 * sat.fraction(j), 3) + " % (" + Num(sat.seconds(j), 3) + " s)";
   }
   WriteFileAtomically((fs::path(out_dir) / "metrics.json").string(), metrics.dump(2) + "\n");
   std::ostringstream report;
@@ -569,8 +581,11 @@ int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
          << " s with joint PID (the paper's Table II gains) plus gravity compensation from the nominal "
             "URDF model, on the simulated plant (armature, Coulomb and viscous friction with stiction, "
             "encoder and torque quantization, torque noise).\n\n"
-         << "| arm | max hold error per joint [mrad] | within 1 mrad |\n|---|---|---|\n"
+         << "| arm | max hold error per joint [mrad] | torque saturated per joint [s] | within 1 mrad |\n|---|---|---|---|\n"
          << table << "\n"
+         << (saturated.empty() ? "No joint's torque was at the supervisor's limit for more than " + Num(100 * kSaturationReportFraction) + " % of the run.\n\n"
+                               : "Torque at the supervisor's limit for more than " + Num(100 * kSaturationReportFraction) +
+                                     " % of the run: " + saturated + ".\n\n")
          << "Simulated " << result.simulated_seconds << " s in " << Num(result.wall_seconds, 3, 'f')
          << " s wall (" << Num(result.simulated_seconds / result.wall_seconds, 0, 'f')
          << "x real time), " << world.substeps() << " physics substeps per 2 ms control period, "

@@ -221,6 +221,16 @@ TEST(Cli, RunWritesLogsMetricsRendersAndAReport) {
   const auto metrics = nlohmann::json::parse(std::ifstream(dir / "metrics.json"));
   EXPECT_NEAR(metrics["duration_s"].get<double>(), 1.0, 1e-9);
   EXPECT_LT(metrics["arms"]["leader"]["max_hold_error_rad"][1].get<double>(), 1e-3);
+  // Saturation per joint of each arm, as every other run reports it; holding home saturates none.
+  for (const char* arm : {"leader", "follower"}) {
+    const auto& sat = metrics["saturation"][arm];
+    ASSERT_EQ(sat["seconds"].size(), 4u) << metrics.dump();
+    for (const auto& v : sat["seconds"]) EXPECT_EQ(v.get<double>(), 0.0);
+  }
+  std::ifstream report_in(dir / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(report_in)), {});
+  EXPECT_NE(report.find("torque saturated per joint [s]"), std::string::npos) << report;
+  EXPECT_NE(report.find("No joint's torque was at the supervisor's limit"), std::string::npos) << report;
   // 500 cycles, plus the header line.
   std::ifstream csv(dir / "follower.csv");
   int lines = 0;

@@ -82,6 +82,51 @@ TEST(Soak, CatchesTheFourChannelRunawayAboveTheBoundary) {
   EXPECT_GT(r.runs[0].faulted_episodes, 0);
   EXPECT_NE(r.runs[0].first_fault.find("limit"), std::string::npos) << r.runs[0].first_fault;
   EXPECT_FALSE(r.passed());
+  // Every faulted episode is listed, not only the first: each restart after a fault is one.
+  const SoakRun& run = r.runs[0];
+  ASSERT_EQ(run.faults.size(), static_cast<std::size_t>(run.faulted_episodes));
+  EXPECT_EQ(run.unlisted_faults, 0);
+  for (std::size_t k = 0; k < run.faults.size(); ++k) {
+    EXPECT_NE(run.faults[k].description.find("limit"), std::string::npos) << run.faults[k].description;
+    EXPECT_TRUE(std::isnan(run.faults[k].hand_stiffness)) << "free motion has no hand";
+    if (k > 0) EXPECT_GT(run.faults[k].start, run.faults[k - 1].start);
+  }
+  const nlohmann::json j = SoakJson(r);
+  EXPECT_EQ(j["runs"][0]["faults"].size(), run.faults.size());
+  const std::string md = SoakMarkdown(j);
+  EXPECT_NE(md.find("Faulted episodes of free_motion/4c-DC (" + std::to_string(run.faulted_episodes) + ")"),
+            std::string::npos)
+      << md;
+  for (const SoakFault& f : run.faults) EXPECT_NE(md.find(f.description), std::string::npos);
+}
+
+TEST(Soak, ListsFaultsUpToTheCapAndCountsTheRest) {
+  SoakResult r;
+  SoakRun run;
+  run.part = "door";
+  run.controller = "2c-GC";
+  const std::size_t total = kSoakListedFaults + 7;
+  for (std::size_t k = 0; k < total; ++k) {
+    run.episodes = static_cast<int>(k) + 1;
+    NoteSoakFault(&run, {run.episodes, 10.0 * static_cast<double>(k), 200.0 + static_cast<double>(k), 5.0, 1.5,
+                         "velocity limit at J3 (episode " + std::to_string(k + 1) + ")"});
+  }
+  EXPECT_EQ(run.faulted_episodes, static_cast<int>(total));
+  ASSERT_EQ(run.faults.size(), kSoakListedFaults);
+  EXPECT_EQ(run.unlisted_faults, 7);
+  EXPECT_EQ(run.faults.back().episode, static_cast<int>(kSoakListedFaults));
+  EXPECT_NE(run.first_fault.find("hand K 200 N/m"), std::string::npos) << run.first_fault;
+  r.runs.push_back(run);
+  const nlohmann::json j = SoakJson(r);
+  const auto& jf = j["runs"][0]["faults"];
+  ASSERT_EQ(jf.size(), kSoakListedFaults);
+  EXPECT_DOUBLE_EQ(jf[3]["start_s"].get<double>(), 30.0);
+  EXPECT_DOUBLE_EQ(jf[3]["hand"]["stiffness"].get<double>(), 203.0);
+  EXPECT_EQ(j["runs"][0]["unlisted_faults"].get<int>(), 7);
+  const std::string md = SoakMarkdown(j);
+  EXPECT_NE(md.find("| 4 | 30 | 203 | 5 | 1.5 | velocity limit at J3 (episode 4) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("7 more faulted episodes not listed"), std::string::npos);
+  EXPECT_EQ(md.find("(episode " + std::to_string(kSoakListedFaults + 1) + ")"), std::string::npos);
 }
 
 TEST(Soak, RefusesBadOptionsNamingTheFlag) {

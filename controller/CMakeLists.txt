@@ -22,6 +22,7 @@ add_library(s4c_core
   run/link.cc
   run/log.cc
   io/atomic_file.cc
+  io/input_size.cc
   run/run_loop.cc
   run/fake_arm.cc
   ident/regressor.cc

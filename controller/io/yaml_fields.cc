@@ -1,6 +1,6 @@
 #include <s4c/controller/io/yaml_fields.h>
 
-#include <s4c/controller/limits.h>
+#include <s4c/controller/io/input_size.h>
 
 #include <filesystem>
 #include <map>
@@ -35,13 +35,7 @@ void RefuseDuplicateKeys(const YAML::Node& n, const std::string& file, const std
 }  // namespace
 
 void CheckInputSize(const std::string& path, const std::string& what) {
-  std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (ec) return;  // not a regular file (or unreadable): the reader says what is wrong
-  if (bytes > limits::kMaxInputFileBytes)
-    throw ConfigError(path + ": the " + what + " is " + std::to_string(bytes) + " bytes; expected at most " +
-                      std::to_string(limits::kMaxInputFileBytes) + " (" +
-                      std::to_string(limits::kMaxInputFileBytes >> 20) + " MiB, docs/configuration.md)");
+  if (std::string problem = InputSizeProblem(path, what); !problem.empty()) throw ConfigError(problem);
 }
 
 YAML::Node LoadFile(const std::string& path, const std::string& what) {

@@ -3,7 +3,7 @@
 
 #include <s4c/controller/model/robot_model.h>
 
-#include <s4c/controller/limits.h>
+#include <s4c/controller/io/input_size.h>
 #include <s4c/controller/model/skew.h>
 
 #include <console_bridge/console.h>
@@ -134,11 +134,8 @@ std::shared_ptr<urdf::ModelInterface> ParseUrdfString(const std::string& xml,
 std::shared_ptr<urdf::ModelInterface> ParseUrdfFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ModelError(path + ": cannot open the URDF file");
-  std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes > limits::kMaxInputFileBytes)  // read whole, then parsed into a DOM many times its size
-    throw ModelError(path + ": the URDF file is " + std::to_string(bytes) + " bytes; expected at most " +
-                     std::to_string(limits::kMaxInputFileBytes));
+  // Read whole, then parsed into a DOM many times its size.
+  if (std::string problem = InputSizeProblem(path, "URDF file"); !problem.empty()) throw ModelError(problem);
   std::ostringstream text;
   text << in.rdbuf();
   return ParseUrdfString(text.str(), path);

@@ -152,12 +152,13 @@ TEST(InputLimits, FilesLargerThanTheLimitAreRefusedBeforeParsing) {
   const std::string big = Write(dir / "big.yaml", text + "# " + std::string(limits::kMaxInputFileBytes, 'x') + "\n");
   const std::string size = std::to_string(fs::file_size(big));
   EXPECT_THAT(ErrorMessage<ConfigError>([&] { LoadExperiment(big); }),
-              HasSubstr(big + ": the scenario file is " + size + " bytes; expected at most 2097152"));
+              AllOf(HasSubstr(big + ": the scenario file is 2.0 MiB (" + size + " bytes)"),
+                    HasSubstr("expected at most 2 MiB (2097152 bytes")));
   const std::string urdf = Slurp(Model("wam/leader.urdf"));
   const std::string big_urdf = Write(dir / "big.urdf", urdf + "<!-- " + std::string(limits::kMaxInputFileBytes, 'x') + " -->\n");
   EXPECT_THAT(ErrorMessage<ModelError>([&] { ParseUrdfFile(big_urdf); }),
-              HasSubstr(big_urdf + ": the URDF file is " + std::to_string(fs::file_size(big_urdf)) +
-                        " bytes; expected at most 2097152"));
+              HasSubstr(big_urdf + ": the URDF file is 2.0 MiB (" + std::to_string(fs::file_size(big_urdf)) +
+                        " bytes); expected at most 2 MiB"));
 }
 
 TEST(InputLimits, TheHoldRunFaultsOutsideTheJointLimits) {

@@ -98,11 +98,18 @@ ParameterFile LoadParameterFile(const std::string& path, const RobotModel& model
   // The file's base definitions must be this model's.
   const BaseParameters expected = ComputeBaseParameters(regressor);
   doc.Validate([&] {
-    if (expected.count() != static_cast<int>(n))
-      throw FieldError(&p.entries, "base_parameters",
-                       std::to_string(n) + " entries, the model has " + std::to_string(expected.count()) +
-                           " with terms " + p.options.ToString());
     const std::set<std::string> names(expected.names.begin(), expected.names.end());
+    if (expected.count() != static_cast<int>(n)) {
+      // Counts alone send the reader through 26 lines; the names say which line to restore.
+      const std::set<std::string> have(p.base_names.begin(), p.base_names.end());
+      std::string missing;
+      for (const std::string& name : expected.names)
+        if (!have.count(name)) missing += (missing.empty() ? "" : ", ") + name;
+      throw FieldError(&p.entries, "base_parameters",
+                       "expected the model's " + std::to_string(expected.count()) + " with terms " +
+                           p.options.ToString() + ", found " + std::to_string(n) +
+                           (missing.empty() ? std::string() : "; missing: " + missing));
+    }
     for (const BaseParameterEntry& e : p.entries)
       if (!names.count(e.name))
         throw FieldError(&e.name, "name",

@@ -3,6 +3,7 @@
 // progress lines from the real-time thread's atomics, and the stop flag the signal handler sets.
 
 #include <s4c/hw/arm_program.h>
+#include <s4c/hw/cli_flags.h>
 
 #include <CLI/CLI.hpp>
 
@@ -52,6 +53,8 @@ int ArmMain(int argc, char** argv, const std::vector<std::pair<std::string, ArmB
                                             "motion), force tracking and Z11 (hard contact), by the lockstep's scoring");
     score_cmd->add_option("args", score_dirs, "SCENARIO LEADER_LOG_DIR [FOLLOWER_LOG_DIR]: the scenario file the leader ran, its log folder, the follower's")->required()->expected(2, 3);
   }
+  CheckNumericFlags(app);
+  RefuseEmptyPaths(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

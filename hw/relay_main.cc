@@ -3,6 +3,7 @@
 
 #include <s4c/controller/io/archive.h>
 #include <s4c/controller/io/atomic_file.h>
+#include <s4c/hw/cli_flags.h>
 #include <s4c/hw/relay.h>
 
 #include <CLI/CLI.hpp>
@@ -79,13 +80,16 @@ int Main(int argc, char** argv) {
   app.add_option("--corrupt", corrupt, "probability a datagram has 1..--corrupt-bits distinct bits flipped")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--corrupt-bits", corrupt_bits, "most bits flipped in a corrupted datagram (default 4)");
-  app.add_option("--seed", seed, "seed of both directions' generators (each direction has its own stream; default 1)");
+  app.add_option("--seed", seed, "seed of both directions' generators (each direction has its own stream; default 1)")
+      ->type_name("UINT64");
   app.add_option("--config", config_file, "relay file (YAML): addresses, and `impairment:` with per-direction "
                                           "overrides under to_follower: and to_leader:")
       ->check(CLI::ExistingFile);
   app.add_option("--duration", duration, "[s] stop after this long (default: until SIGINT or SIGTERM)");
   app.add_option("--summary", summary_file, "write the settings and counters as JSON here on exit");
   app.add_option("--ports-file", ports_file, "write the line naming the bound sockets here once bound");
+  CheckNumericFlags(app);
+  RefuseEmptyPaths(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -19,6 +19,7 @@
 #include <s4c/scenarios/settings.h>
 #include <s4c/scenarios/soak.h>
 #include <s4c/scenarios/stability.h>
+#include <s4c/hw/cli_flags.h>
 #include <s4c/sim/mjcf_from_urdf.h>
 #include <s4c/sim/offscreen_renderer.h>
 
@@ -30,6 +31,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -271,6 +273,30 @@ struct IdentifyArgs {
   std::string terms = config.regressor.ToString();
 };
 
+// The command line as typed, for AsTyped: main sets it before parsing.
+std::vector<std::string> g_argv;
+
+// A Validate's problem about a flag ends "found <the value reformatted>" (1e9 printed as
+// 1000000000): the user typed the flag, so the value is echoed as typed, the last one given.
+std::string AsTyped(const std::string& problem, const std::string& flag) {
+  const auto at = problem.rfind(", found ");
+  if (at == std::string::npos) return problem;
+  std::string typed;
+  for (size_t i = 0; i < g_argv.size(); ++i) {
+    if (g_argv[i] == flag && i + 1 < g_argv.size()) typed = g_argv[i + 1];
+    else if (g_argv[i].rfind(flag + "=", 0) == 0) typed = g_argv[i].substr(flag.size() + 1);
+  }
+  const std::string rest = problem.substr(at + 8);
+  const auto end = rest.find_first_of(" ;(");
+  // Only a number for a number: a list flag's problem is about one element, and a word is
+  // already quoted as typed.
+  const std::string found = rest.substr(0, end);
+  char* stop = nullptr;
+  std::strtod(found.c_str(), &stop);
+  if (typed.empty() || typed.find(',') != std::string::npos || found.empty() || *stop != '\0') return problem;
+  return problem.substr(0, at + 8) + typed + (end == std::string::npos ? "" : rest.substr(end));
+}
+
 // Runs `validate` (a struct's own Validate). A FieldError about a field that a command-line flag
 // set is reported as the flag's ("--trials: expected >= 1, found 0"); any other names `file`.
 void ValidateFlags(const std::string& file, const std::function<void()>& validate,
@@ -279,7 +305,7 @@ void ValidateFlags(const std::string& file, const std::function<void()>& validat
     validate();
   } catch (const FieldError& e) {
     for (const auto& [field, flag] : flags)
-      if (field == e.field()) throw ConfigError(std::string(flag) + ": " + e.problem());
+      if (field == e.field()) throw ConfigError(std::string(flag) + ": " + AsTyped(e.problem(), flag));
     throw ConfigError(file + ": " + e.what());
   }
 }
@@ -520,8 +546,9 @@ int Render(const SceneArgs& args, const std::string& out, const std::string& q_l
 
 int Run(const SceneArgs& args, double duration, const std::string& out_dir) {
   if (!(duration > 0 && duration <= limits::kMaxSimulatedSeconds))
-    throw ConfigError("--duration: expected > 0 and <= " + FormatNumber(limits::kMaxSimulatedSeconds) +
-                      " s (24 h), found " + FormatNumber(duration));
+    throw ConfigError("--duration: " + AsTyped("expected > 0 and <= " + FormatNumber(limits::kMaxSimulatedSeconds) +
+                                                   " s (24 h), found " + FormatNumber(duration),
+                                               "--duration"));
   const std::string scene_path = ModelPath(args.scene);
   sim::World world(LoadScene(scene_path));
   fs::create_directories(out_dir);
@@ -821,6 +848,9 @@ int main(int argc, char** argv) {
   soak->add_option("--report-every", soak_o.report_every, "[simulated s] between progress lines and memory samples")->capture_default_str();
   soak->add_option("--out", soak_out, "results folder")->capture_default_str();
 
+  s4c::hw::CheckNumericFlags(app);
+  s4c::hw::RefuseEmptyPaths(app);
+  g_argv.assign(argv, argv + argc);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -255,7 +255,9 @@ Judged RunProbe(const Probe& p, int index, const DataCopy& data) {
     case Result::kHang: j.verdict = Verdict::kHang; break;
     case Result::kCrash: j.verdict = Verdict::kCrash; break;
     case Result::kForeign: j.verdict = p.accept ? Verdict::kWrongRefusal : Verdict::kVague; break;
-    case Result::kAccepted: j.verdict = p.accept ? Verdict::kCorrectAccept : Verdict::kSilent; break;
+    // An accept probe's expect is what the output must show it did (a joint locked as asked):
+    // accepted without it is a silent mistake.
+    case Result::kAccepted: j.verdict = p.accept && j.missing.empty() ? Verdict::kCorrectAccept : Verdict::kSilent; break;
     case Result::kRefused:
       j.verdict = p.accept ? Verdict::kWrongRefusal : j.missing.empty() ? Verdict::kClear : Verdict::kVague;
       break;

@@ -256,10 +256,12 @@ inline std::string ArmFileFor(const std::string& rel) {
 ///   arm: LoadArmFile, then the model it names (what every consumer does next);
 ///   urdf: the model of the URDF through its arm file; plant: both arms' blocks;
 ///   scene, scenario, door, claims, deploy; params: against the model of its arm;
+///   params-ols: that, then its OLS model, as a scenario with `estimate: ols` builds its
+///   controllers (a non-physical OLS value loads, for the feasible estimate, and refuses there);
 ///   relay: as s4c-relay reads --config (the relay file's struct, then its Validate).
 inline const std::vector<std::string>& LoaderNames() {
   static const std::vector<std::string> names{"arm", "urdf", "plant", "scene", "scenario", "door",
-                                               "claims", "params", "deploy", "relay"};
+                                               "claims", "params", "params-ols", "deploy", "relay"};
   return names;
 }
 
@@ -281,9 +283,11 @@ inline void Load(const std::string& loader, const std::string& path, const DataC
     scenarios::LoadDoorStudy(path);
   } else if (loader == "claims") {
     scenarios::LoadPaperClaims(path);
-  } else if (loader == "params") {
+  } else if (loader == "params" || loader == "params-ols") {
     const ArmFile arm = LoadArmFile(data.Path(ArmFileFor(path)));
-    LoadParameterFile(path, RobotModel::FromUrdfFile(arm.urdf_path, arm.chain));
+    const RobotModel model = RobotModel::FromUrdfFile(arm.urdf_path, arm.chain);
+    const ParameterFile file = LoadParameterFile(path, model);
+    if (loader == "params-ols") file.Parameters(Regressor(model, file.options), Estimate::kOls);
   } else if (loader == "deploy") {
     hw::LoadDeployment(path);
   } else if (loader == "relay") {

@@ -24,7 +24,7 @@
 #   urdf     missing, zero or non-finite URDF limits refused (part D)
 #   writers  output written atomically and checked (part B)
 #   open     found by these probes and owned by no part: for the integrator to assign
-pending: [strict, cli, limits, params, urdf, writers, open]
+pending: [open]
 
 # Mutations every file of a kind gets (a group's `generic:`).
 generic:
@@ -48,7 +48,7 @@ generic:
     - {name: truncated to 2000 bytes, truncate: 2000, expect: []}
   # Once per kind (not per file): a file far beyond any real one must be refused by its size.
   size:
-    - {name: file of 60 MB, pad_mb: 60, expect: ["MB"], needs: limits, timeout: 30}
+    - {name: file of 60 MB, pad_mb: 60, expect: ["60.0 MiB", "expected at most 2 MiB"], needs: limits, timeout: 30}
 
 groups:
   # --- URDF -----------------------------------------------------------------------------------
@@ -283,14 +283,14 @@ groups:
       - {name: fingerprint of another robot, replace: ["kinematic_fingerprint: 6fb989ca9f94efa9", "kinematic_fingerprint: 0000000000000000"],
          expect: ["kinematic_fingerprint", "6fb989ca9f94efa9", "0000000000000000"]}
       - {name: no fingerprint, drop: "kinematic_fingerprint:", expect: ["kinematic_fingerprint"]}
-      - {name: a base parameter missing, drop: "{name: Fv2,", expect: ["Fv2"], needs: params}
+      - {name: a base parameter missing, drop: "{name: Fv2,", expect: ["missing: Fv2", "found 25"], needs: params}
       - {name: a base parameter twice, replace: ["  - {name: Fv2,", "  - {name: Fv3, value: 1.6, std: 0.1}\n  - {name: Fv2,"], expect: ["Fv3"], needs: params}
       - {name: a base parameter of another model, replace: ["{name: l4y,", "{name: l9q,"], expect: ["l9q"]}
       - {name: terms misspelled, replace: ["terms: viscous", "terms: viscose"], expect: ["terms", "viscose"]}
       - {name: base parameters as a mapping, replace: ["base_parameters:\n", "base_parameters: {a: 1}\nignored:\n"], expect: ["base_parameters"]}
       - {name: feasible of the wrong size, replace: [", 2.01965472685, 4.02989296321]", "]"], expect: ["feasible", "44"]}
       - {name: feasible NaN, replace: ["[0.281747179283,", "[.nan,"], expect: ["feasible[0]"]}
-      - {name: viscous friction negative, replace: ["{name: Fv1, value: 2.12503474116", "{name: Fv1, value: -2.12503474116"], expect: ["Fv1"], needs: params}
+      - {name: viscous friction negative, replace: ["{name: Fv1, value: 2.12503474116", "{name: Fv1, value: -2.12503474116"], load: params-ols, expect: ["Fv1", "-2.125", "expected >= 0"], needs: params}
       - {name: std NaN, replace: ["std: 0.000442936363682}", "std: .nan}"], expect: ["base_parameters[0]", "std"]}
       - {name: without the feasible estimate, drop: "feasible: [", accept: true, why: "`s4c identify --no-feasible` writes no feasible estimate"}
   - {kind: params, file: models/ident/follower.yaml, load: params, generic: [yaml],, probes: []}
@@ -376,6 +376,23 @@ groups:
       - {name: "identify --validation {v}", args: [identify, --validation, "{v}", --duration, "6", --out, "{out}", --params-dir, "{out}/p"], values: ["-1", "1e9"],
          expect: ["--validation"], timeout: 15}
       - {name: identify --seed -1, args: [identify, --seed, "-1", --duration, "6", --out, "{out}", --params-dir, "{out}/p"], expect: ["--seed", "-1"], timeout: 15}
+      # CLI11's own conversion of a flag's text, before any Validate: the flag, its type and range, the text as typed.
+      - {name: "identify --seed {v}", args: [identify, --seed, "{v}", --duration, "6", --out, "{out}", --params-dir, "{out}/p"], values: ["-1", "1.5", abc, "4294967296"],
+         expect: ["--seed: expected a whole number 0 to 4294967295, found '{v}'"], timeout: 15}
+      - {name: "evaluate --trials {v} (conversion)", args: [evaluate, scenarios/free_motion.yaml, --trials, "{v}", --out, "{out}"], values: ["1.5", "2x", "3000000000"],
+         expect: ["--trials: expected a whole number -2147483648 to 2147483647, found '{v}'"]}
+      - {name: "identify --max-evaluations {v}", args: [identify, --max-evaluations, "{v}", --out, "{out}"], values: ["1e3", ""],
+         expect: ["--max-evaluations: expected a whole number", "found '{v}'"]}
+      - {name: "soak --seed {v}", args: [soak, --seed, "{v}", --out, "{out}"], values: [abc, "1,2"], expect: ["--seed", "{v}"]}
+      - {name: "run --duration 5s", args: [run, --duration, "5s", --out, "{out}"], expect: ["--duration: expected a number, found '5s'"]}
+      - {name: "render --width 640.5", args: [render, --width, "640.5", --out, "{out}.png"], expect: ["--width", "640.5"]}
+      - {name: "stability --sim-boundary-duration {v}", args: [stability, --sim-boundary-duration, "{v}", --out, "{out}"], values: [abc],
+         expect: ["--sim-boundary-duration", "{v}", "0.5", "60"]}
+      - {name: "sweep --magnitude {v}", args: [sweep, --magnitude, "{v}", --values, "0.5", --out, "{out}"], values: ["one", "-0.5"],
+         expect: ["--magnitude: expected a whole number", "found '{v}'"]}
+      - {name: "evaluate --out empty", args: [evaluate, scenarios/free_motion.yaml, --out, ""], expect: ["--out: expected a path, found ''"]}
+      - {name: "identify --params-dir empty", args: [identify, --params-dir, "", --out, "{out}"], expect: ["--params-dir: expected a path, found ''"]}
+      - {name: "render --scene empty", args: [render, --scene, "", --out, "{out}.png"], expect: ["--scene: expected a path, found ''"]}
       - {name: identify --source misspelled, args: [identify, --source, "truthy"], expect: ["truthy"]}
       - {name: "render --width {v}", args: [render, --width, "{v}", --out, "{out}.png"], values: ["0", "100000", abc], expect: ["--width"]}
       - {name: render an unknown camera, args: [render, --camera, "nowhere", --out, "{out}.png"], expect: ["nowhere"]}
@@ -386,7 +403,8 @@ groups:
       - {name: model id --q of 3, args: [model, id, wam/leader.yaml, --q, "0,0,0"], expect: ["--q", "4", "3"]}
       - {name: "model id --q {v}", args: [model, id, wam/leader.yaml, --q, "{v}"], values: ["nan,0,0,0", "abc", "0,,0,0"], expect: ["--q"]}
       - {name: model id --dq of 5, args: [model, id, wam/leader.yaml, --q, "0,0,0,0", --dq, "0,0,0,0,0"], expect: ["--dq", "4", "5"]}
-      - {name: model --lock without --controlled, args: [model, info, wam/follower.urdf, --tip, wam_tool, --lock, "wam_j5=0.1"], expect: ["--lock", "--controlled"], needs: cli}
+      - {name: model --lock without --controlled, args: [model, info, wam/follower.urdf, --tip, wam_tool, --lock, "wam_j5=0.1"], expect: ["6 controlled joints", "wam_j5       revolute   at   0.1000"], accept: true,
+         why: "the other movable joints are the controlled ones; the locked joint must show at the position asked", needs: cli}
       - {name: "model --lock {v}", args: [model, info, wam/follower.urdf, --tip, wam_tool, --controlled, "wam_j1,wam_j2,wam_j3,wam_j4", --lock, "{v}"],
          values: ["wam_j5=abc", "wam_j5", "wam_j5=nan"], expect: ["--lock"]}
       - {name: "model --lock {v}", args: [model, info, wam/follower.urdf, --tip, wam_tool, --controlled, "wam_j1,wam_j2,wam_j3,wam_j4", --lock, "{v}"],
@@ -422,7 +440,7 @@ groups:
       - {name: render into a folder that is a file, args: [render, --out, "{outfile}/view.png"], expect: ["{outfile}"]}
       - {name: render onto a full device, args: [render, --out, /dev/full], expect: ["/dev/full"]}
       - {name: render into /proc, args: [render, --out, /proc/s4c_view.png], expect: ["/proc/s4c_view.png"]}
-      - {name: render to an empty path, args: [render, --out, ""], expect: ["--out"], needs: writers}
+      - {name: render to an empty path, args: [render, --out, ""], expect: ["--out", "found ''"], needs: writers}
       - {name: run into a folder that is a file, args: [run, --duration, "0.05", --out, "{outfile}"], expect: ["{outfile}"]}
       - {name: run into /proc, args: [run, --duration, "0.05", --out, /proc/s4c_run], expect: ["/proc/s4c_run"]}
       - {name: evaluate into a folder that is a file, args: [evaluate, scenarios/free_motion.yaml, --controllers, 2c-GC, --trials, "1", --duration, "1", --out, "{outfile}"], expect: ["{outfile}"]}

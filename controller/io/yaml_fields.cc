@@ -1,6 +1,7 @@
 #include <s4c/controller/io/yaml_fields.h>
 
 #include <s4c/controller/io/input_size.h>
+#include <s4c/controller/limits.h>
 
 #include <yaml-cpp/depthguard.h>
 

@@ -5,6 +5,7 @@
 #include <s4c/controller/model/chain_names.h>
 
 #include <s4c/controller/io/input_size.h>
+#include <s4c/controller/limits.h>
 #include <s4c/controller/model/skew.h>
 
 #include <console_bridge/console.h>

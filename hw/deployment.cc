@@ -126,6 +126,12 @@ Deployment LoadDeployment(const std::string& path) {
   resolve(&d.sim.scene);
   resolve(&d.sim.scenario);
   resolve(&d.barrett.config);
+  // The scenario is read only when the run starts (its operator, start pose and seed), after
+  // the arms are set up: a wrong path must stop the deployment here, not then.
+  doc.Validate([&] {
+    if (!d.sim.scenario.empty() && !std::filesystem::is_regular_file(d.sim.scenario))
+      throw FieldError(&d.sim.scenario, "sim.scenario", "no scenario file '" + d.sim.scenario + "'");
+  });
   if (d.backend == "barrett" && !d.barrett.config.empty())
     doc.Validate([&] {
       if (!std::filesystem::is_regular_file(d.barrett.config))

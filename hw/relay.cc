@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <ctime>
 #include <limits>
+#include <string>
+#include <tuple>
 
 namespace s4c::hw {
 
@@ -34,6 +36,19 @@ bool SameAddress(const sockaddr_in& a, const sockaddr_in& b) noexcept {
 void RelayConfig::Validate() const {
   to_follower.Validate("relay: to_follower");
   to_leader.Validate("relay: to_leader");
+  // Parsed here as well as at Bind, so that a relay file's bad address is refused with its line.
+  for (const auto& [field, key, optional] : {std::tuple{&leader_listen, "leader_listen", false},
+                                             std::tuple{&follower_listen, "follower_listen", false},
+                                             std::tuple{&leader, "leader", true},
+                                             std::tuple{&follower, "follower", true}}) {
+    if (optional && field->empty()) continue;  // an arm not given is learnt from its first datagram
+    try {
+      ParseIpv4Address(*field, key);
+    } catch (const ConfigError& e) {
+      const std::string prefix = std::string(key) + ": ", text = e.what();
+      throw FieldError(field, key, text.rfind(prefix, 0) == 0 ? text.substr(prefix.size()) : text);
+    }
+  }
 }
 
 Relay::Relay(const RelayConfig& config)

@@ -3,6 +3,7 @@
 
 #include <s4c/controller/io/archive.h>
 #include <s4c/controller/io/atomic_file.h>
+#include <s4c/hw/address.h>
 #include <s4c/hw/relay.h>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <tuple>
 
 namespace s4c::hw {
 namespace {
@@ -97,10 +99,16 @@ int Main(int argc, char** argv) {
       doc.Read(&config);
       doc.Validate([&] { config.Validate(); });
     }
-    if (leader_listen) config.leader_listen = *leader_listen;
-    if (follower_listen) config.follower_listen = *follower_listen;
-    if (leader) config.leader = *leader;
-    if (follower) config.follower = *follower;
+    // Each address flag checked under its own name (Relay's Validate would name the file's key).
+    for (const auto& [flag, value, field] : {std::tuple{"--leader-listen", &leader_listen, &config.leader_listen},
+                                             std::tuple{"--follower-listen", &follower_listen, &config.follower_listen},
+                                             std::tuple{"--leader", &leader, &config.leader},
+                                             std::tuple{"--follower", &follower, &config.follower}})
+      if (*value) {
+        const bool learnt = field == &config.leader || field == &config.follower;  // empty: learnt
+        if (!(learnt && (*value)->empty())) ParseIpv4Address(**value, flag);
+        *field = **value;
+      }
     for (ImpairmentConfig* c : {&config.to_follower, &config.to_leader}) {
       if (delay_ms) c->delay = *delay_ms * 1e-3;
       if (jitter_ms) c->jitter = *jitter_ms * 1e-3;

@@ -112,6 +112,10 @@ DoorStudyConfig LoadDoorStudy(const std::string& path) {
   c.file = path;
   c.settings.file = path;
   doc.Validate([&] { c.Validate(); });
+  std::vector<SceneName> cameras{{c.render.camera, &c.render.camera, "render.camera"}};
+  for (size_t i = 0; i < c.render.also.size(); ++i)
+    cameras.push_back({c.render.also[i], &c.render.also, "render.also", static_cast<int>(i)});
+  doc.Validate([&] { ValidateAgainstScene(c.settings, c.scene, {{c.hand.hand_link, &c.hand.hand_link, "operator.hand_link"}}, cameras); });
   return c;
 }
 

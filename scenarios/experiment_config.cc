@@ -8,7 +8,10 @@
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/controller/io/archive.h>
 #include <s4c/controller/limits.h>
+#include <s4c/controller/model/robot_model.h>
+#include <s4c/scenarios/data_paths.h>
 #include <s4c/sim/offscreen_renderer.h>
+#include <s4c/sim/world.h>
 
 #include <yaml-cpp/yaml.h>
 
@@ -49,6 +52,11 @@ void ExperimentConfig::Validate() const {
     if (frequencies.size() != 4)
       throw FieldError(&frequencies, "free_motion.frequencies",
                        "expected 4 values, found " + std::to_string(frequencies.size()));
+    // A negative frequency is the same sine with its phase flipped, and 0 Hz a constant torque:
+    // either is a typo, not the sweep of the operator the file means.
+    for (int j = 0; j < frequencies.size(); ++j)
+      if (!(frequencies(j) > 0) || !std::isfinite(frequencies(j)))
+        throw FieldError(&frequencies, "free_motion.frequencies", "expected > 0 Hz, found " + FormatNumber(frequencies(j)), j);
   } else {
     if (weights.empty()) throw FieldError(&weights, "hard_contact.weights", "expected at least one mass");
     for (size_t i = 0; i < weights.size(); ++i)
@@ -86,6 +94,15 @@ void ExperimentConfig::ValidateControllerSettings() const {
                        "unknown controller '" + controllers[i] + "' (expected one of " + names + ")",
                        static_cast<int>(i));
     }
+  // Each controller's trials write to a folder of its name: a name listed twice would run twice
+  // and the second run overwrite the first.
+  for (size_t i = 0; i < controllers.size(); ++i)
+    for (size_t k = 0; k < i; ++k)
+      if (controllers[i] == controllers[k])
+        throw FieldError(&controllers, "controllers",
+                         "'" + controllers[i] + "' is listed twice (also controllers[" + std::to_string(k) +
+                             "]); expected each controller once",
+                         static_cast<int>(i));
   bilateral.leader.Validate(static_cast<int>(start.size()));
   bilateral.follower.Validate(static_cast<int>(start.size()));
   bilateral.link.Validate();
@@ -105,7 +122,54 @@ ExperimentConfig LoadExperiment(const std::string& path) {
   doc.Read(&c);
   c.file = path;
   doc.Validate([&] { c.Validate(); });
+  std::vector<SceneName> links;
+  if (c.kind == ExperimentKind::kHardContact) links.push_back({c.weight_link, &c.weight_link, "hard_contact.weight_link"});
+  // Not `camera`: checking it compiles the scene (0.1 s a file, where loading takes 0.02 s, and
+  // reproduce and the tests load many); the renderer refuses it, naming the cameras, at the end
+  // of the first trial (evaluation.cc).
+  doc.Validate([&] { ValidateAgainstScene(c, c.scene, links, {}); });
   return c;
+}
+
+void ValidateAgainstScene(const ExperimentConfig& settings, const std::string& scene_file,
+                          const std::vector<SceneName>& links, const std::vector<SceneName>& cameras) {
+  const sim::SceneConfig scene = LoadScene(ModelPath(scene_file));
+  for (const sim::ArmSetup& arm : scene.arms) {
+    const RobotModel model = RobotModel::FromUrdfFile(arm.urdf_path, arm.chain);
+    for (int i = 0; i < settings.start.size() && i < model.dof(); ++i) {
+      const JointInfo& j = model.joints()[static_cast<size_t>(i)];
+      const double q = settings.start(i);
+      if (q < j.lower || q > j.upper)
+        throw FieldError(&settings.start, "start",
+                         "expected " + j.name + " of the " + arm.name + " within its limits [" + FormatNumber(j.lower) +
+                             ", " + FormatNumber(j.upper) + "] rad (" + arm.urdf_path + "), found " + FormatNumber(q),
+                         i);
+    }
+    if (arm.name != "leader") continue;
+    for (const SceneName& n : links)
+      if (model.FindLink(n.name) < 0) {
+        std::string names;
+        for (const auto& l : model.links()) names += (names.empty() ? "" : ", ") + l.name;
+        throw FieldError(n.field, n.key,
+                         "the leader (" + arm.urdf_path + ") has no link '" + n.name + "'; its links: " + names,
+                         n.element);
+      }
+  }
+  if (cameras.empty()) return;
+  const sim::World world(scene);
+  const mjModel* m = world.model();
+  for (const SceneName& n : cameras)
+    if (mj_name2id(m, mjOBJ_CAMERA, n.name.c_str()) < 0) {
+      std::string names;
+      for (int i = 0; i < m->ncam; ++i) {
+        const char* name = mj_id2name(m, mjOBJ_CAMERA, i);
+        if (name != nullptr && name[0] != '\0') names += (names.empty() ? "" : ", ") + std::string(name);
+      }
+      throw FieldError(n.field, n.key,
+                       "the scene " + scene_file + " has no camera '" + n.name + "'; its cameras: " +
+                           (names.empty() ? "none" : names),
+                       n.element);
+    }
 }
 
 }  // namespace s4c::scenarios

@@ -209,11 +209,11 @@ groups:
          expect: ["controller.estimator.acceleration_scale"]}
       - {name: estimator kind misspelled, replace: ["kind: inverse_dynamics", "kind: inverse_dynamic"], expect: ["controller.estimator.kind", "expected one of"]}
       - {name: unknown controller, replace: ["controllers: [2c-GC,", "controllers: [3c-XX,"], expect: ["3c-XX"]}
-      - {name: controller twice, replace: ["controllers: [2c-GC, 2c-DC,", "controllers: [2c-GC, 2c-GC,"], expect: ["2c-GC"], needs: open}
+      - {name: controller twice, replace: ["controllers: [2c-GC, 2c-DC,", "controllers: [2c-GC, 2c-GC,"], expect: ["controllers[1]", "2c-GC", "listed twice"]}
       - {name: no controllers, replace: ["controllers: [2c-GC, 2c-DC, 4c-GC, 4c-DC, 2c-GC-FF, 2c-GC-LFB]", "controllers: []"], expect: ["controllers"]}
       - {name: start of 3 values, replace: ["start: [0.0, 0.8, 0.0, 1.6]", "start: [0.0, 0.8, 0.0]"], expect: ["start", "4", "3"]}
       - {name: start NaN, replace: ["start: [0.0,", "start: [.nan,"], expect: ["start[0]: expected a finite number"]}
-      - {name: start outside the limits, replace: ["start: [0.0, 0.8,", "start: [0.0, 8.0,"], expect: ["start[1]", "8"], needs: open}
+      - {name: start outside the limits, replace: ["start: [0.0, 0.8,", "start: [0.0, 8.0,"], expect: ["start[1]", "wam_j2", "limits", "found 8"]}
       - {name: "link.delay_cycles {v}", replace: ["delay_cycles: 0", "delay_cycles: {v}"], values: ["-1", "0.5", "1e30"],
          expect: ["link.delay_cycles: expected"]}
       - {name: "link.loss {v}", replace: ["loss: 0.0", "loss: {v}"], values: ["1.5", "-0.1", .nan], expect: ["link.loss"]}
@@ -221,7 +221,7 @@ groups:
       - {name: kind misspelled, replace: ["kind: free_motion", "kind: free_moton"], expect: ["kind", "free_moton"]}
       - {name: amplitudes of 3 joints, replace: ["- [3.0, 6.0, 2.0, 1.5]", "- [3.0, 6.0, 2.0]"], expect: ["free_motion.amplitudes", "3"]}
       - {name: amplitude NaN, replace: ["- [3.0, 6.0, 2.0, 1.5]", "- [.nan, 6.0, 2.0, 1.5]"], expect: ["free_motion.amplitudes[0][0]"]}
-      - {name: frequency negative, replace: ["frequencies: [0.5,", "frequencies: [-0.5,"], expect: ["free_motion.frequencies[0]"], needs: open}
+      - {name: frequency negative, replace: ["frequencies: [0.5,", "frequencies: [-0.5,"], expect: ["free_motion.frequencies[0]: expected > 0 Hz, found -0.5"]}
       - {name: no magnitudes, replace: [["    - [3.0, 6.0, 2.0, 1.5]\n", ""], ["    - [6.0, 12.0, 4.0, 3.0]\n", ""]], expect: ["amplitudes"]}
       - {name: base that does not exist, prepend: "base: nowhere.yaml\n", expect: ["nowhere.yaml"], names: nowhere.yaml}
       - {name: base that is itself, prepend: "base: free_motion.yaml\n", expect: ["base"]}
@@ -232,7 +232,7 @@ groups:
       - {name: duration with an exponent, replace: ["duration: 8.0", "duration: 8e0"], accept: true, why: "8e0 is 8"}
   - {kind: scenario, file: scenarios/hard_contact.yaml, load: scenario, generic: [yaml], probes: [
        {name: "weight {v}", replace: ["weights: [0.5, 1.0]", "weights: [{v}, 1.0]"], values: ["-0.5", .nan], expect: ["hard_contact.weights[0]"]},
-       {name: weight link that does not exist, replace: ["weight_link: wam_tool", "weight_link: wam_toll"], load: "", args: [evaluate, "{file}", --controllers, 2c-GC, --trials, "1", --duration, "1", --out, "{out}"], expect: ["wam_toll"], needs: open},
+       {name: weight link that does not exist, replace: ["weight_link: wam_tool", "weight_link: wam_toll"], expect: ["hard_contact.weight_link", "wam_toll", "its links: ", "wam_tool"]},
        {name: load time negative, replace: ["load_time: 2.0", "load_time: -2.0"], expect: ["hard_contact.load_time"]}]}
   - {kind: scenario, file: scenarios/free_motion_cf0.3.yaml, load: scenario, generic: [yaml], probes: []}
   - {kind: scenario, file: scenarios/free_motion_group.yaml, load: scenario, generic: [yaml], probes: []}
@@ -250,7 +250,7 @@ groups:
       - {name: "operator stiffness {v}", replace: ["stiffness: 600.0", "stiffness: {v}"], values: ["-600", .nan, abc], expect: ["operator.stiffness"]}
       - {name: operator damping negative, replace: ["damping: 30.0", "damping: -30.0"], expect: ["operator.damping"]}
       - {name: operator mass negative, replace: ["mass: 1.0", "mass: -1.0"], expect: ["operator.mass"]}
-      - {name: hand link that does not exist, replace: ["hand_link: wam_tool", "hand_link: wam_hand"], expect: ["wam_hand"], needs: open}
+      - {name: hand link that does not exist, replace: ["hand_link: wam_tool", "hand_link: wam_hand"], expect: ["operator.hand_link", "wam_hand", "its links: "]}
       - {name: waypoint of 2 coordinates, replace: ["position: [1.03, -0.20, 0.86]", "position: [1.03, -0.20]"], expect: ["operator.waypoints[0].position", "3", "2"]}
       - {name: waypoint time zero, replace: ["time: 3.0, hold: 0.5}", "time: 0.0, hold: 0.5}"], expect: ["operator.waypoints[0].time"]}
       - {name: waypoint hold negative, replace: ["time: 3.0, hold: 0.5}", "time: 3.0, hold: -0.5}"], expect: ["operator.waypoints[0].hold"]}
@@ -259,9 +259,9 @@ groups:
       - {name: release angle NaN, replace: ["release_angle: 0.45", "release_angle: .nan"], expect: ["door.release_angle: expected a finite number"]}
       - {name: open angle negative, replace: ["open_angle: 0.35", "open_angle: -0.35"], expect: ["door.open_angle"]}
       - {name: "render width {v}", replace: ["width: 640", "width: {v}"], values: ["0", "-640", "640.5"], expect: ["render.width"]}
-      - {name: render width 1e9, replace: ["width: 640", "width: 1000000000"], expect: ["render.width"], needs: open}
+      - {name: render width 1e9, replace: ["width: 640", "width: 1000000000"], expect: ["render.width", "1280", "found 1000000000"]}
       - {name: render fps zero, replace: ["fps: 25", "fps: 0"], expect: ["render.fps"]}
-      - {name: render camera that does not exist, replace: ["camera: door ", "camera: doorz "], expect: ["doorz"], needs: open}
+      - {name: render camera that does not exist, replace: ["camera: door ", "camera: doorz "], expect: ["render.camera", "doorz", "its cameras: ", "door_top"]}
       - {name: sweep gain above 1, replace: ["gains: [0.0,", "gains: [1.5,"], expect: ["sweep.gains[0]"]}
       - {name: sweep stiffness negative, replace: ["stiffness: [300.0,", "stiffness: [-300.0,"], expect: ["sweep.stiffness[0]"]}
       - {name: sweep of an unknown controller, replace: ["controllers: [2c-GC, 4c-GC, 4c-DC]", "controllers: [2c-GC, 9c-ZZ]"], expect: ["9c-ZZ"]}
@@ -317,7 +317,7 @@ groups:
       - {name: sync pose NaN, replace: ["sync_pose: [0.0,", "sync_pose: [.nan,"], expect: ["sync_pose[0]"]}
       - {name: relink misspelled, replace: ["relink: auto", "relink: atuo"], expect: ["relink", "atuo"]}
       - {name: arm file that does not exist, replace: ["arm: ../wam/leader.yaml", "arm: ../wam/nobody.yaml"], expect: ["nobody.yaml"]}
-      - {name: sim scenario that does not exist, replace: ["scenario: ../../scenarios/free_motion.yaml", "scenario: ../../scenarios/nowhere.yaml"], expect: ["nowhere.yaml"], needs: open}
+      - {name: sim scenario that does not exist, replace: ["scenario: ../../scenarios/free_motion.yaml", "scenario: ../../scenarios/nowhere.yaml"], expect: ["sim.scenario", "nowhere.yaml"]}
       - {name: sim magnitude negative, replace: ["magnitude: 0", "magnitude: -1"], expect: ["sim.magnitude"]}
       - {name: sim trial 1.5, replace: ["trial: 0", "trial: 1.5"], expect: ["sim.trial: expected"]}
       - {name: scheduling of a number, replace: ["scheduling: false", "scheduling: 2"], expect: ["realtime.scheduling", "expected"]}
@@ -343,8 +343,8 @@ groups:
       - {name: "seed {v}", text: "impairment:\n  seed: {v}\n", values: ["-1", "1.5"], expect: ["impairment.seed: expected"]}
       - {name: to_leader loss above 1, text: "impairment:\n  to_leader: {loss: 2}\n", expect: ["to_leader", "loss"]}
       - {name: unknown direction, text: "impairment:\n  to_nowhere: {loss: 0.1}\n", expect: ["to_nowhere", "unknown key"]}
-      - {name: listen address without port, text: "leader_listen: 127.0.0.1\n", expect: ["leader_listen"], needs: open}
-      - {name: listen address of words, text: "follower_listen: localhost:abc\n", expect: ["follower_listen"], needs: open}
+      - {name: listen address without port, text: "leader_listen: 127.0.0.1\n", expect: [":1: leader_listen: expected address:port", "127.0.0.1"]}
+      - {name: listen address of words, text: "follower_listen: localhost:abc\n", expect: [":1: follower_listen: expected a port", "abc"]}
       - {name: duplicate key, text: "leader: 127.0.0.1:1\nleader: 127.0.0.1:2\n", expect: ["duplicate key"]}
       - {name: misspelled key, text: "impairement:\n  loss: 0.1\n", expect: ["impairement", "unknown key"]}
       - {name: top-level list, text: "- loss\n", expect: ["expected a mapping at the top level"]}

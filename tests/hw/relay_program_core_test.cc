@@ -22,6 +22,7 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 extern char** environ;
@@ -158,6 +159,21 @@ TEST(RelayProgram, ABadRelayFileIsRefusedWithItsLineAndKey) {
     EXPECT_EQ(ExitCode(flag), 2) << bad;
     EXPECT_THAT(Read(dir / "stderr"),
                 HasSubstr(std::string("--duration: expected a finite value >= 0 s (0: until a signal), found ") + bad));
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RelayProgram, AnAddressFlagWithoutAPortIsRefusedUnderItsName) {
+  // Before, these reached the socket code only; the message named the relay file's key, not the flag.
+  const fs::path dir = TempDir("address");
+  for (const auto& [flag, value, expected] :
+       {std::tuple{"--leader-listen", "127.0.0.1", "--leader-listen: expected address:port, found '127.0.0.1'"},
+        std::tuple{"--follower-listen", "localhost:abc", "--follower-listen: expected a port 0..65535 after ':', found 'abc'"},
+        std::tuple{"--follower", "10.0.0.300:5000", "--follower: expected an IPv4 address before ':', found '10.0.0.300'"}}) {
+    const pid_t pid = Start(dir, {flag, value, "--duration", "0.1"});
+    ASSERT_GT(pid, 0);
+    EXPECT_EQ(ExitCode(pid), 2) << flag;
+    EXPECT_THAT(Read(dir / "stderr"), HasSubstr(expected));
   }
   fs::remove_all(dir);
 }

@@ -173,12 +173,11 @@ TEST(DoorFiles, BadInputIsRefusedWithFileAndField) {
   DoorStudyConfig c = LoadDoorStudy(far);
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { RunDoorTrial(c, "4c-DC"); }),
               ::testing::AllOf(HasSubstr(far), HasSubstr("(through)"), HasSubstr("outside the follower's workspace")));
-  // A camera the scene does not have: the message lists the cameras.
+  // A camera the scene does not have is refused at load, not when the first frame renders: the
+  // message names the file, line and key, and lists the cameras.
   const std::string camera = Mutated("camera: door", "camera: kitchen");
-  c = LoadDoorStudy(camera);
-  const fs::path out = fs::temp_directory_path() / ("s4c_door_render_" + std::to_string(getpid()));
-  EXPECT_THAT(testing::ErrorMessage<Error>([&] { RunDoorTrial(c, "4c-DC", {out.string(), false}); }),
-              ::testing::AllOf(HasSubstr("kitchen"), HasSubstr("door_top")));
+  EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadDoorStudy(camera); }),
+              ::testing::AllOf(HasSubstr(camera + ":"), HasSubstr("render.camera"), HasSubstr("kitchen"), HasSubstr("door_top")));
   const std::string slow = Mutated("time: 3.0, hold: 2.0", "time: 3.0, hold: 50.0");
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadDoorStudy(slow); }), HasSubstr("longer than duration"));
   const std::string soft = Mutated("stiffness: 600.0", "stiffness: -600.0");
@@ -186,7 +185,6 @@ TEST(DoorFiles, BadInputIsRefusedWithFileAndField) {
   const std::string missing = Mutated("position: [1.03, -0.20, 0.86], ", "");
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadDoorStudy(missing); }),
               HasSubstr("operator.waypoints[0].position: missing"));
-  fs::remove_all(out);
   fs::remove(far);
 }
 

@@ -24,7 +24,7 @@
 #   urdf     missing, zero or non-finite URDF limits refused (part D)
 #   writers  output written atomically and checked (part B)
 #   open     found by these probes and owned by no part: for the integrator to assign
-pending: [open]
+pending: []
 
 # Mutations every file of a kind gets (a group's `generic:`).
 generic:
@@ -419,7 +419,7 @@ groups:
       - {name: "door --duration {v}", args: [door, --duration, "{v}", --no-render, --controllers, 2c-GC, --out, "{out}"], values: [nan, "-1", inf],
          expect: ["--duration", "{v}"]}
       - {name: door an unknown controller, args: [door, --controllers, "9c-ZZ", --out, "{out}"], expect: ["9c-ZZ"]}
-      - {name: door an unknown camera, args: [door, --camera, "nowhere", --controllers, 2c-GC, --out, "{out}"], expect: ["nowhere"], needs: open}
+      - {name: door an unknown camera, args: [door, --camera, "nowhere", --controllers, 2c-GC, --out, "{out}"], expect: ["nowhere"]}
       - {name: door-sweep a gain above 1, args: [door-sweep, --gains, "1.5", --out, "{out}"], expect: ["1.5"]}
       - {name: door-sweep a negative stiffness, args: [door-sweep, --stiffness, "-5", --out, "{out}"], expect: ["-5"]}
       - {name: reproduce --only misspelled, args: [reproduce, --only, "evalute", --out, "{out}"], expect: ["evalute"]}

@@ -205,6 +205,10 @@ struct MappedPlan {
 };
 MappedPlan MapPlanToLeader(const DoorStudyConfig& config, sim::World& world);
 
+/// The door study's scene with both arms at the study's start pose and the operator's hand
+/// carried by the leader, its plant seeded with `seed`.
+sim::SceneConfig DoorScene(const DoorStudyConfig& config, std::uint64_t seed);
+
 /// The arms count as separated (the run as unstable) once some joint of the leader and the
 /// follower is this far apart [rad] (TrialMetrics::stable's bound).
 constexpr double kDoorSeparationLimit = 0.5;

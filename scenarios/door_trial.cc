@@ -317,15 +317,19 @@ class DoorHooks final : public LoopHooks {
 
 }  // namespace
 
-DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controller, const DoorRenderRequest& render,
-                     const std::function<void(double)>& progress, bool stop_when_unstable) {
+sim::SceneConfig DoorScene(const DoorStudyConfig& config, std::uint64_t seed) {
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
-  scene.seed = config.settings.seed;
+  scene.seed = seed;
   for (auto& arm : scene.arms) {
     arm.q_initial = config.settings.start;
     if (arm.name == "leader") sim::AddHandPayload(&arm, config.hand.hand_link, config.hand);
   }
-  sim::World world(scene);
+  return scene;
+}
+
+DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controller, const DoorRenderRequest& render,
+                     const std::function<void(double)>& progress, bool stop_when_unstable) {
+  sim::World world(DoorScene(config, config.settings.seed));
   sim::Door door(world, config.door);
   Bilateral system(world, MakeBilateralConfig(config.settings, controller));
   const HandPlan plan = MakeHandPlan(config, world, MapPlanToLeader(config, world));

@@ -292,14 +292,8 @@ SoakResult RunSoak(const SoakOptions& o, const std::function<void(double, const 
             hold = o.door_hold * u(draw);
           }
           const double episode = std::min(c.duration + hold, o.duration - t);
-          sim::SceneConfig scene = LoadScene(ModelPath(c.scene));
           // With the file's hand, the first episode is the door study's own run (`s4c door`).
-          scene.seed = o.randomize_hand || run.episodes > 1 ? episode_seed : c.settings.seed;
-          for (auto& arm : scene.arms) {
-            arm.q_initial = c.settings.start;
-            if (arm.name == "leader") sim::AddHandPayload(&arm, c.hand.hand_link, c.hand);
-          }
-          sim::World world(scene);
+          sim::World world(DoorScene(c, o.randomize_hand || run.episodes > 1 ? episode_seed : c.settings.seed));
           sim::Door door(world, c.door);
           Bilateral system(world, MakeBilateralConfig(c.settings, controller));
           const HandPlan plan = MakeHandPlan(c, world, MapPlanToLeader(c, world));

@@ -1,5 +1,7 @@
 #include <s4c/controller/ident/estimation.h>
 
+#include <s4c/controller/model/pseudo_inertia.h>
+
 #include <nlopt.hpp>
 
 #include <Eigen/Cholesky>
@@ -49,18 +51,6 @@ OlsResult SolveOls(const Eigen::MatrixXd& W_b, const Eigen::VectorXd& tau) {
 }
 
 namespace {
-
-// Pseudo-inertia [[tr(L)/2 1 - L, l], [l^T, m]] of a body's 10 inertial parameters.
-Eigen::Matrix4d PseudoInertia(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  Eigen::Matrix3d L;
-  L << v(0), v(1), v(2), v(1), v(3), v(4), v(2), v(4), v(5);
-  Eigen::Matrix4d J;
-  J.topLeftCorner<3, 3>() = 0.5 * L.trace() * Eigen::Matrix3d::Identity() - L;
-  J.block<3, 1>(0, 3) = v.segment<3>(6);
-  J.block<1, 3>(3, 0) = v.segment<3>(6).transpose();
-  J(3, 3) = v(9);
-  return J;
-}
 
 // Layout of theta: per joint 10 log-Cholesky entries, then one per drive term (friction and
 // armature by log, offset as is).

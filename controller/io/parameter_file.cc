@@ -1,6 +1,7 @@
 #include <s4c/controller/io/parameter_file.h>
 
 #include <s4c/controller/io/archive.h>
+#include <s4c/controller/model/pseudo_inertia.h>
 
 #include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
@@ -11,24 +12,12 @@
 namespace s4c {
 namespace {
 
-// A body's pseudo-inertia [[tr(L)/2 1 - L, l], [l^T, m]] (L about the body origin, l = m c): it
-// is positive semidefinite exactly when some non-negative mass distribution has these moments
-// (Wensing, Kim & Slotine 2017), which holds m > 0 and the triangle inequalities on the
-// principal moments. The feasible estimate is built as U U^T (estimation.h), so it is positive
-// definite before it is printed; printing 12 significant digits moves an eigenvalue by about
-// 1e-12 of the largest, hence the tolerance.
+// A body's pseudo-inertia (pseudo_inertia.h) is positive semidefinite exactly when some
+// non-negative mass distribution has its moments, which holds m > 0 and the triangle
+// inequalities on the principal moments. The feasible estimate is built as U U^T
+// (estimation.h), so it is positive definite before it is printed; printing 12 significant
+// digits moves an eigenvalue by about 1e-12 of the largest, hence the tolerance.
 constexpr double kPseudoInertiaTolerance = 1e-9;  // relative to the body's largest eigenvalue
-
-Eigen::Matrix4d PseudoInertiaOf(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  Eigen::Matrix3d L;
-  L << v(0), v(1), v(2), v(1), v(3), v(4), v(2), v(4), v(5);
-  Eigen::Matrix4d J;
-  J.topLeftCorner<3, 3>() = 0.5 * L.trace() * Eigen::Matrix3d::Identity() - L;
-  J.block<3, 1>(0, 3) = v.segment<3>(6);
-  J.block<1, 3>(3, 0) = v.segment<3>(6).transpose();
-  J(3, 3) = v(9);
-  return J;
-}
 
 // Standard parameters that are physical quantities of one sign: friction coefficients and the
 // rotor inertia (a torque offset may have either sign).
@@ -150,7 +139,7 @@ ParameterFile LoadParameterFile(const std::string& path, const RobotModel& model
                            p.standard_names[at + 9] + " of " + body + ": expected a mass > 0 kg, found " +
                                FormatNumber(p.feasible_pi(at + 9)),
                            static_cast<int>(at + 9));
-        const Eigen::Matrix4d J = PseudoInertiaOf(p.feasible_pi.segment<10>(at));
+        const Eigen::Matrix4d J = PseudoInertia(p.feasible_pi.segment<10>(at));
         const Eigen::Vector4d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(J, Eigen::EigenvaluesOnly).eigenvalues();
         if (ev(0) < -kPseudoInertiaTolerance * std::max(ev(3), 0.0))
           throw FieldError(&p.feasible_pi, "feasible",

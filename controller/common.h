@@ -83,13 +83,15 @@ class FieldError : public ConfigError {
 };
 
 /// Clamps each entry of `v` to [-limit, limit] (same sizes); kLimit if any was clamped, else
-/// kOk. Real-time safe.
-inline Status Saturate(JointVector* v, const JointVector& limit) noexcept {
+/// kOk. With `clamped`, bit i is set for each entry i it clamped (at most 32 entries). Real-time
+/// safe.
+inline Status Saturate(JointVector* v, const JointVector& limit, std::uint32_t* clamped = nullptr) noexcept {
   Status s = Status::kOk;
   for (int i = 0; i < v->size(); ++i)
     if (std::fabs((*v)(i)) > limit(i)) {
       (*v)(i) = std::copysign(limit(i), (*v)(i));
       s = Status::kLimit;
+      if (clamped) *clamped |= std::uint32_t{1} << i;
     }
   return s;
 }

@@ -3,15 +3,12 @@
 #include <s4c/scenarios/soak.h>
 
 #include <s4c/controller/io/atomic_file.h>
-#include <s4c/scenarios/hand_plan.h>
-
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/data_paths.h>
 #include <s4c/scenarios/format.h>
+#include <s4c/scenarios/hand_plan.h>
+#include <s4c/scenarios/memory.h>
 #include <s4c/scenarios/scenario_fields.h>
-
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -182,6 +179,8 @@ std::string HandText(const SoakFault& f) {
          Num(f.hand_mass, 3) + " kg";
 }
 
+double Megabytes(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
+
 }  // namespace
 
 void NoteSoakFault(SoakRun* run, const SoakFault& fault) {
@@ -191,19 +190,6 @@ void NoteSoakFault(SoakRun* run, const SoakFault& fault) {
                        " s of the run" + HandText(fault) + "): " + fault.description;
   if (run->faults.size() < kSoakListedFaults) run->faults.push_back(fault);
   else ++run->unlisted_faults;
-}
-
-double ResidentMegabytes() {
-  std::ifstream f("/proc/self/statm");
-  long pages = 0, resident = 0;
-  if (!(f >> pages >> resident)) return 0.0;
-  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
-}
-
-double PeakResidentMegabytes() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
 }
 
 void SoakOptions::Validate() const {
@@ -258,7 +244,7 @@ SoakResult RunSoak(const SoakOptions& o, const std::function<void(double, const 
         auto tick_at = [&](double period, double t_start) {
           return [&, period, t_start](std::size_t c) {
             const double now = t_start + static_cast<double>(c) * period;
-            result.rss_mb.emplace_back(done + now, ResidentMegabytes());
+            result.rss_mb.emplace_back(done + now, Megabytes(ResidentBytes()));
             if (progress) progress((done + now) / total, label + " " + Num(now, 4) + " s");
           };
         };
@@ -338,8 +324,8 @@ SoakResult RunSoak(const SoakOptions& o, const std::function<void(double, const 
       result.runs.push_back(std::move(run));
     }
   }
-  result.peak_rss_mb = PeakResidentMegabytes();
-  result.rss_mb.emplace_back(done, ResidentMegabytes());
+  result.peak_rss_mb = Megabytes(PeakResidentBytes());
+  result.rss_mb.emplace_back(done, Megabytes(ResidentBytes()));
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }

@@ -114,9 +114,4 @@ std::string SoakMarkdown(const nlohmann::json& soak);
 /// throws naming the file).
 void WriteSoak(const std::string& out, const SoakResult& result);
 
-/// Resident memory of this process now [MB] (/proc/self/statm; 0 where unavailable).
-double ResidentMegabytes();
-/// Peak resident memory of this process so far [MB] (getrusage).
-double PeakResidentMegabytes();
-
 }  // namespace s4c::scenarios

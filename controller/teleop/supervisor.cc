@@ -122,9 +122,7 @@ Status SafetySupervisor::CheckTorque(JointVector* tau) noexcept {
     tau->setZero();
     return Status::kFault;
   }
-  for (int i = 0; i < n; ++i)
-    if (std::fabs((*tau)(i)) > config_.torque_limit(i)) saturated_ |= std::uint32_t{1} << i;
-  return Saturate(tau, config_.torque_limit);
+  return Saturate(tau, config_.torque_limit, &saturated_);
 }
 
 }  // namespace s4c

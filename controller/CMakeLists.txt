@@ -16,6 +16,7 @@ add_library(s4c_core
   teleop/joint_hold.cc
   teleop/link.cc
   teleop/link_life.cc
+  teleop/passivity.cc
   teleop/supervisor.cc
   teleop/arm_side.cc
   teleop/registry.cc

@@ -17,6 +17,8 @@
 
 namespace s4c {
 
+class PassivityObserver;
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -40,6 +42,9 @@ class Controller {
   /// estimation/external_torque.h (what the arm exerts on its surroundings), or null when the
   /// controller estimates none. For logs and scoring; the other side gets it in the message.
   virtual const JointVector* external_torque() const noexcept { return nullptr; }
+  /// The channel's passivity observer at this side (controller/teleop/passivity.h), or null
+  /// for a controller without one.
+  virtual const PassivityObserver* passivity() const noexcept { return nullptr; }
 };
 
 }  // namespace s4c

@@ -59,7 +59,8 @@ ArmSide::ArmSide(const RobotModel& model, const DynamicParameters& params, const
       estimator_(model, params, config.estimator, period),
       pid_(config.gains, period),
       supervisor_(config.supervisor, model.dof()),
-      life_(config.link_policy, model.dof()) {
+      life_(config.link_policy, model.dof()),
+      passivity_(model.dof(), period) {
   const int n = model.dof();
   for (JointVector* v : {&target_, &base_, &u_, &tau_h_, &tau_e_, &zero_, &scaled_, &gravity_, &own_gravity_,
                          &last_tau_, &last_q_, &last_dq_})
@@ -68,6 +69,7 @@ ArmSide::ArmSide(const RobotModel& model, const DynamicParameters& params, const
   other_.dq.setZero(n);
   other_.ddq.setZero(n);
   other_.tau_ext.setZero(n);
+  other_.energy_in.setZero(n);
 }
 
 void ArmSide::Reset(const ArmState& s) noexcept {
@@ -80,6 +82,7 @@ void ArmSide::Reset(const ArmState& s) noexcept {
   echo_sequence_ = 0;
   echo_t_ = echo_taken_at_ = 0.0;
   life_.Reset(s.t, s.q);
+  passivity_.Reset();
   last_q_ = s.q;
   last_dq_ = s.dq;
   sequence_ = 0;
@@ -105,9 +108,11 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
   // The other side: take a fresh, complete, finite message.
   bool taken = false;
   if (other && other->q.size() == n && other->dq.size() == n && other->ddq.size() == n &&
-      other->tau_ext.size() == n && other->q.allFinite() && other->dq.allFinite() && other->ddq.allFinite() &&
-      other->tau_ext.allFinite()) {
+      other->tau_ext.size() == n && (other->energy_in.size() == n || other->energy_in.size() == 0) &&
+      other->q.allFinite() && other->dq.allFinite() && other->ddq.allFinite() && other->tau_ext.allFinite() &&
+      other->energy_in.allFinite()) {
     other_ = *other;
+    if (other_.energy_in.size() == 0) other_.energy_in.setZero(n);  // a sender that does not observe
     heard_ = taken = true;
     peer_status_ = other->status;
     echo_sequence_ = other->sequence;
@@ -173,12 +178,12 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
       if (s == Status::kOk) s = GravityTorque(model_, ws_, own.q, &gravity_);
       base_ += gravity_;
     }
-    if (s == Status::kOk && coupled && c < 1) {
-      // Ramping: blend from the hold's gravity compensation to the law's.
+    // The own gravity compensation: the hold's torque the ramp blends from, and the local part
+    // of the command the passivity observer leaves out of the channel.
+    if (s == Status::kOk && coupled)
       s = arm_gravity ? GravityTorque(model_, ws_, own.q, &own_gravity_)
                       : InverseDynamics(model_, params_, ws_, own.q, zero_, zero_, &own_gravity_);
-      base_ = own_gravity_ + c * (base_ - own_gravity_);
-    }
+    if (s == Status::kOk && coupled && c < 1) base_ = own_gravity_ + c * (base_ - own_gravity_);  // ramping
     if (!coupled)
       target_ = life_.target();
     else if (c < 1)
@@ -195,6 +200,9 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
         if (leader && a == Architecture::k2cGCFF) *tau += c * (config_.assist_gain * tau_h_);
         if (leader && a == Architecture::k2cGCLFB) *tau += c * (config_.assist_gain * (tau_h_ - tau_e_));
       }
+      // Before the limits: the passivity controller only scales channel torque toward zero.
+      passivity_.Update(own_gravity_, own.dq, heard_ ? &other_.energy_in : nullptr, coupled,
+                        config_.passivity.controller, tau);
       const Status t = supervisor_.CheckTorque(tau);
       status = t == Status::kFault ? Status::kFault
                                    : (!life_.linked() ? Status::kLinkLost
@@ -219,6 +227,7 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
   // side does not keep applying a stale one.
   out->ddq = estimator_.ddq();
   out->tau_ext = estimator_.tau_ext();
+  out->energy_in = passivity_.energy_in();
   if (status == Status::kFault) {
     out->ddq.setZero(n);
     out->tau_ext.setZero(n);

@@ -49,6 +49,7 @@
 #include <s4c/controller/teleop/joint_pid.h>
 #include <s4c/controller/teleop/link.h>
 #include <s4c/controller/teleop/link_life.h>
+#include <s4c/controller/teleop/passivity.h>
 #include <s4c/controller/teleop/supervisor.h>
 #include <s4c/controller/serialize.h>
 
@@ -114,6 +115,7 @@ struct ArmSideConfig {
   GravityFrom gravity = GravityFrom::kIdentified;
   EstimatorConfig estimator;
   LinkPolicy link_policy;       ///< when to couple and let go (link_life.h)
+  PassivityConfig passivity;    ///< the channel's passivity observer and controller (passivity.h)
   /// The safety limits; the bilateral system fills them from the arm's model when empty.
   /// SafetySupervisor validates them.
   SupervisorConfig supervisor;
@@ -135,6 +137,7 @@ struct ArmSideConfig {
     a->Visit("gravity", &gravity);                // identified or arm_model
     a->Visit("estimator", &estimator);            // external-torque estimator
     a->Visit("link_policy", &link_policy);        // timeout, max_delay, ramps, sync pose (link_life.h)
+    a->Visit("passivity", &passivity);            // passivity controller on/off (passivity.h)
   }
   /// Sets `implementation` and every setting it switches (the table above) to its choices.
   void ApplyImplementation(Implementation i);
@@ -179,6 +182,8 @@ class ArmSide final : public Controller {
   /// The last round trip measured from the peer's echo [s]; negative before the first.
   double round_trip() const noexcept { return round_trip_; }
   const SafetySupervisor& supervisor() const noexcept { return supervisor_; }
+  /// The channel's passivity observer at this side (and its controller, if on).
+  const PassivityObserver* passivity() const noexcept override { return &passivity_; }
 
  private:
   const RobotModel& model_;
@@ -190,6 +195,7 @@ class ArmSide final : public Controller {
   JointPid pid_;
   SafetySupervisor supervisor_;
   LinkLife life_;
+  PassivityObserver passivity_;
   Message other_;
   bool heard_ = false;
   Status peer_status_ = Status::kOk;

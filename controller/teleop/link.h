@@ -32,10 +32,16 @@ struct Message {
   JointVector ddq;             ///< acceleration estimate [rad/s^2]
   JointVector tau_ext;         ///< the sender's external-torque estimate (raw sign convention of
                                ///< controller/estimation/external_torque.h) [N m]
+  /// The passivity observer's E_in at the sender's port per joint: the energy the sender's arm
+  /// has put into the channel so far (controller/teleop/passivity.h) [J]. Empty: the sender
+  /// does not observe, which the receiver takes as no energy given.
+  JointVector energy_in;
 };
 
 struct LinkConfig {
-  int delay_cycles = 0;        ///< fixed one-way delay [control periods]
+  /// Fixed one-way delay [control periods]. The sides update before either sends, so a message
+  /// is read one cycle after it was sent at the earliest: 0 and 1 are the same one cycle.
+  int delay_cycles = 0;
   int jitter_cycles = 0;       ///< extra delay drawn uniformly from 0..jitter_cycles
   double loss = 0.0;           ///< probability that a message is lost
   std::uint64_t seed = 1;
@@ -56,7 +62,7 @@ struct LinkConfig {
 /// that has arrived by now (or none).
 class InProcessChannel {
  public:
-  static constexpr int kCapacity = 64;  ///< cycles in flight at most (128 ms at 500 Hz)
+  static constexpr int kCapacity = 256;  ///< cycles in flight at most (512 ms at 500 Hz)
 
   explicit InProcessChannel(const LinkConfig& config);
   /// Queues `m`, sent at cycle `now`. Real-time safe.

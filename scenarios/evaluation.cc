@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace s4c::scenarios {
@@ -142,6 +143,10 @@ json EvaluationMetrics(const EvaluationResult& r) {
       jt["stable"] = t.stable();
       jt["passive"] = Passive(t);
       jt["min_energy"] = t.min_energy;
+      jt["channel"] = {{"min_energy", JsonNumber(t.channel_min_energy)},
+                       {"observed_min", {JsonNumber(t.observed_min[0]), JsonNumber(t.observed_min[1])}},
+                       {"dissipated", {JsonNumber(t.dissipated[0]), JsonNumber(t.dissipated[1])}},
+                       {"damping_fraction", {JsonNumber(t.damping_fraction[0]), JsonNumber(t.damping_fraction[1])}}};
       jt["max_position_error"] = t.max_position_error;
       jt["saturation"] = SaturationJson(t.saturation[0].fraction, t.saturation[0].seconds, t.saturation[1].fraction,
                                         t.saturation[1].seconds);
@@ -199,16 +204,27 @@ std::string EvaluationReport(const json& j, const PaperClaims& paper, bool plots
     md << " N m/rad; protocol " << s.value("protocol", "project") << ", implementation " << s.value("implementation", "paper")
        << " (ff at the " << s.value("feedforward_at", "other") << " arm's state, estimate from the "
        << s.value("estimate_from", "reported") << " torque, output low-pass " << Num(JsonDouble(s, "output_low_pass"))
-       << " rad/s, gravity " << s.value("gravity", "identified") << ").\n\n| controller | trials with a fault | "
-       << "trials with a joint's torque saturated > " << Num(100 * kSaturationReportFraction) << " % of the trial |\n|---|---|---|\n";
+       << " rad/s, gravity " << s.value("gravity", "identified")
+       << "). Channel energy: what the channel (both sides' coupling terms and the link) has absorbed, summed over the "
+          "joints, from the passivity observer at both ports (docs/delay.md); below zero the channel generated energy. "
+          "The passivity controller dissipates only where it is on (`controller: passivity: {controller: on}`)."
+       << "\n\n| controller | trials with a fault | "
+       << "trials with a joint's torque saturated > " << Num(100 * kSaturationReportFraction) << " % of the trial | "
+       << "channel energy, lowest [J] | passivity controller: dissipated [J], mean |\n|---|---|---|---|---|\n";
     std::string saturation_lines;
     for (const auto& c : controllers) {
       int n = 0, f = 0, saturated = 0;
       std::string worst;
-      double worst_fraction = 0;
+      double worst_fraction = 0, lowest = std::numeric_limits<double>::quiet_NaN();
+      std::vector<double> dissipated;
       for (const auto& t : e["trials"]) {
         if (t.value("controller", "") != c) continue;
         ++n, f += t.value("faults", 0) > 0;
+        const json& ch = t.value("channel", json::object());
+        const double low = JsonDouble(ch, "min_energy");
+        if (std::isfinite(low) && !(low >= lowest)) lowest = low;
+        if (ch.contains("dissipated"))
+          dissipated.push_back(JsonDouble(ch["dissipated"], 0) + JsonDouble(ch["dissipated"], 1));
         const json& sat = t.value("saturation", json::object());
         if (SaturatedJoints(sat, kSaturationReportFraction).empty()) continue;
         ++saturated;
@@ -222,7 +238,8 @@ std::string EvaluationReport(const json& j, const PaperClaims& paper, bool plots
                   ": " + SaturatedJoints(sat, kSaturationReportFraction);
         }
       }
-      md << "| " << c << " | " << f << " of " << n << " | " << saturated << " of " << n << " |\n";
+      md << "| " << c << " | " << f << " of " << n << " | " << saturated << " of " << n << " | " << Num(lowest, 4) << " | "
+         << Num(Summarize(dissipated).mean, 4) << " |\n";
       if (!worst.empty()) saturation_lines += "- torque saturation of " + c + ", longest (" + worst + ")\n";
     }
     md << "\n";

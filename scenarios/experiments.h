@@ -16,6 +16,7 @@
 
 #include <array>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -174,6 +175,16 @@ struct TrialMetrics {
   /// it has absorbed, E(t) = integral(tau_h . dq_l - tau_e . dq_f) dt with the true torques
   /// [J]. Negative: it gave out more energy than it took in.
   double min_energy = 0;
+  /// The channel's passivity observer (controller/teleop/passivity.h), from the sides' logs:
+  /// the smallest value over the trial of the energy the channel has absorbed, summed over the
+  /// joints, E_in_l + E_in_f - E_out_l - E_out_f [J] (negative: the channel generated energy);
+  /// per side [0] leader, [1] follower, the smallest observed W over the trial and the joints
+  /// [J]; the energy the passivity controller dissipated [J]; and the share of the trial's
+  /// cycles in which it damped any joint. NaN for a controller without an observer.
+  double channel_min_energy = std::numeric_limits<double>::quiet_NaN();
+  double observed_min[2] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  double dissipated[2] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  double damping_fraction[2] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   double max_position_error = 0;   ///< max |q_l - q_f| over the trial [rad]
   int faults = 0;
   std::string fault_description;   ///< the first fault, with the last records before it

@@ -151,6 +151,22 @@ TrialMetrics Score(const ExperimentConfig& config, const TrialLog& trial) {
     const double e = (q_l.row(k) - q_f.row(k)).cwiseAbs().maxCoeff();
     m.max_position_error = std::isfinite(e) ? std::max(m.max_position_error, e) : 1e9;
   }
+  if (n > 0 && L.Find("ein_l") >= 0) {
+    const Eigen::MatrixXd ein[2] = {L.Values("ein_l"), L.Values("ein_f")}, eout[2] = {L.Values("eout_l"), L.Values("eout_f")},
+                          w[2] = {L.Values("w_l"), L.Values("w_f")}, pcd[2] = {L.Values("pcd_l"), L.Values("pcd_f")};
+    if (ein[0].allFinite() && ein[1].allFinite()) {
+      const Eigen::VectorXd channel = (ein[0] + ein[1] - eout[0] - eout[1]).rowwise().sum();
+      m.channel_min_energy = std::min(0.0, channel.minCoeff());
+      for (int side = 0; side < 2; ++side) {
+        m.observed_min[side] = std::min(0.0, w[side].minCoeff());
+        const Eigen::VectorXd total = pcd[side].rowwise().sum();
+        m.dissipated[side] = total(n - 1);
+        Eigen::Index damped = total(0) > 0;
+        for (Eigen::Index k = 1; k < n; ++k) damped += total(k) > total(k - 1);
+        m.damping_fraction[side] = static_cast<double>(damped) / static_cast<double>(n);
+      }
+    }
+  }
   // The group's formulas (TrialMetrics) over the whole log. RMS(ext_L) = RMS(tau_h_hat), and
   // RMSE(ext_L + ext_F) = RMSE(tau_e_hat - tau_h_hat): only the normalizer's sign differs, which
   // MeanNormalizedRmse drops.

@@ -3,6 +3,7 @@
 #include <s4c/scenarios/experiments.h>
 
 #include <s4c/controller/model/dynamics.h>
+#include <s4c/controller/teleop/passivity.h>
 
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/group_log.h>
@@ -70,6 +71,15 @@ Log MakeTrialLog(int n, std::size_t rows, const std::string& run, double duratio
   log.AddScalar("scale", "N", "kitchen-scale reading, 0.1 g resolution (hard contact; 0 otherwise)");
   log.AddJoints("sat_l", "1", n, "1 where the leader's supervisor clamped the joint's torque at its limit this cycle");
   log.AddJoints("sat_f", "1", n, "1 where the follower's supervisor clamped the joint's torque at its limit this cycle");
+  // The channel's passivity observer at each side (controller/teleop/passivity.h).
+  for (const char* side : {"l", "f"}) {
+    const std::string who = side[0] == 'l' ? "leader" : "follower";
+    log.AddJoints(std::string("ein_") + side, "J", n, "energy the " + who + " has put into the channel (E_in)");
+    log.AddJoints(std::string("eout_") + side, "J", n, "energy the channel has given out at the " + who + " (E_out)");
+    log.AddJoints(std::string("w_") + side, "J", n,
+                  "the " + who + "'s observed channel energy W = E_in of the other side as received - E_out");
+    log.AddJoints(std::string("pcd_") + side, "J", n, "energy the passivity controller has dissipated at the " + who);
+  }
   ReserveLog(&log, rows, run, duration < 0 ? 0.002 * static_cast<double>(rows) : duration);
   return log;
 }
@@ -99,7 +109,9 @@ class TrialHooks final : public LoopHooks {
         weight_body_(contact_ ? world.PayloadId("leader", "weight") : -1),
         channels_{log.Index("t"), log.Index("q_l"), log.Index("q_f"), log.Index("dq_l"), log.Index("dq_f"),
                   log.Index("tau_h_hat"), log.Index("tau_e_hat"), log.Index("tau_h_true"), log.Index("tau_e_true"),
-                  log.Index("scale"), log.Index("sat_l"), log.Index("sat_f")} {
+                  log.Index("scale"), log.Index("sat_l"), log.Index("sat_f")},
+        passivity_{log.Index("ein_l"), log.Index("eout_l"), log.Index("w_l"), log.Index("pcd_l"),
+                   log.Index("ein_f"), log.Index("eout_f"), log.Index("w_f"), log.Index("pcd_f")} {
     human_.setZero(lm_.dof());
   }
 
@@ -141,6 +153,15 @@ class TrialHooks final : public LoopHooks {
     log_.Set(c[10], flags_);
     SaturationFlags(system_.follower().saturated_joints(), system_.follower().dof(), &flags_);
     log_.Set(c[11], flags_);
+    for (int side = 0; side < 2; ++side) {
+      const PassivityObserver* o = system_.side(side).passivity();
+      const int* at = &passivity_[4 * side];
+      if (!o) continue;  // a controller without an observer: its columns stay unset (NaN)
+      log_.Set(at[0], o->energy_in());
+      log_.Set(at[1], o->energy_out());
+      log_.Set(at[2], o->observed());
+      log_.Set(at[3], o->dissipated());
+    }
   }
 
  private:
@@ -157,6 +178,7 @@ class TrialHooks final : public LoopHooks {
   double weight_;
   int weight_link_, scale_, weight_body_;
   std::array<int, 12> channels_;
+  std::array<int, 8> passivity_;
   JointVector human_, q_l_, flags_;
   Jacobian J_;
   double t_ = 0, loaded_ = 1;

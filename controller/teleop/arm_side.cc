@@ -82,7 +82,7 @@ void ArmSide::Reset(const ArmState& s) noexcept {
   echo_sequence_ = 0;
   echo_t_ = echo_taken_at_ = 0.0;
   life_.Reset(s.t, s.q);
-  passivity_.Reset();
+  passivity_.Reset(s.q);
   last_q_ = s.q;
   last_dq_ = s.dq;
   sequence_ = 0;
@@ -201,7 +201,7 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
         if (leader && a == Architecture::k2cGCLFB) *tau += c * (config_.assist_gain * (tau_h_ - tau_e_));
       }
       // Before the limits: the passivity controller only scales channel torque toward zero.
-      passivity_.Update(own_gravity_, own.dq, heard_ ? &other_.energy_in : nullptr, coupled,
+      passivity_.Update(own_gravity_, own.q, own.dq, heard_ ? &other_.energy_in : nullptr, coupled,
                         config_.passivity.controller, tau);
       const Status t = supervisor_.CheckTorque(tau);
       status = t == Status::kFault ? Status::kFault
@@ -210,6 +210,7 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
     }
   }
   if (status == Status::kFault) tau->setZero(n);
+  if (coupled) passivity_.Applied(*tau, own_gravity_);
   last_tau_ = *tau;
 
   out->sequence = ++sequence_;

@@ -120,7 +120,7 @@ TEST(ScenarioFiles, AMisspelledKeyInAVariantIsRefusedNotIgnored) {
   std::ofstream(variant) << "base: " << ScenarioFile("free_motion.yaml") << "\nname: typo\ncontroller:\n  force_gian: 0.3\n";
   EXPECT_THAT(testing::ErrorMessage<ConfigError>([&] { LoadExperiment(variant); }),
               HasSubstr(variant + ":4: controller.force_gian: unknown key; allowed: implementation, force_gain, "
-                                  "assist_gain, gains, feedforward_at, estimate_from, gravity, estimator, link_policy, "
+                                  "assist_gain, gains, feedforward_at, estimate_from, gravity, estimator, link_policy, passivity, "
                                   "leader, follower; did you mean force_gain?"));
   fs::remove_all(dir);
 }

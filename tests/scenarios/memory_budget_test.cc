@@ -71,8 +71,8 @@ TEST(MemoryBudget, ADayLongTrialIsRefusedBeforeItsLogIsAllocated) {
   // The stated limit, 24 h: 43.2 M rows of 42 columns, 14.5 GB in memory, 29 GB counted.
   e.duration = 86400;
   const std::string m = Refusal([&] { RunTrial(e, "2c-DC", 0, 0); });
-  EXPECT_THAT(m, HasSubstr("evaluate " + e.name + ": trial 2c-DC m0 t0: 86400 s (43200000 log rows of 336 bytes) "
-                           "needs an estimated 29030 MB of memory"));
+  EXPECT_THAT(m, HasSubstr("evaluate " + e.name + ": trial 2c-DC m0 t0: 86400 s (43200000 log rows of 592 bytes) "
+                           "needs an estimated 51149 MB of memory"));
   EXPECT_THAT(m, HasSubstr("this machine has 16000 MB available"));
   EXPECT_THAT(m, HasSubstr("shorten --duration"));
   // A short one fits the same machine and runs.

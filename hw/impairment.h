@@ -91,7 +91,7 @@ struct ImpairmentDecision {
   }
 };
 
-inline constexpr std::size_t kMaxDatagram = 2048;  ///< bytes; the link's packets are 284
+inline constexpr std::size_t kMaxDatagram = 2048;  ///< bytes; the link's packets are 340
 inline constexpr int kMaxCorruptBits = 64;
 inline constexpr double kMaxDelay = 10.0;  ///< [s], delay + jitter + reorder_delay
 

@@ -8,7 +8,8 @@ namespace s4c::hw {
 namespace {
 
 constexpr std::size_t kQ = 56, kDq = kQ + 8 * kPacketJoints, kDdq = kDq + 8 * kPacketJoints,
-                      kTau = kDdq + 8 * kPacketJoints, kCrc = kTau + 8 * kPacketJoints;
+                      kTau = kDdq + 8 * kPacketJoints, kEnergy = kTau + 8 * kPacketJoints,
+                      kCrc = kEnergy + 8 * kPacketJoints;
 static_assert(kCrc + 4 == kPacketSize, "the layout in packet.h");
 
 constexpr std::array<std::uint32_t, 256> MakeCrcTable() {
@@ -53,8 +54,10 @@ std::uint32_t Crc32(const std::uint8_t* data, std::size_t size) noexcept {
 
 Status EncodePacket(const Message& m, const PacketHeader& h, PacketBytes* out) noexcept {
   const Eigen::Index n = m.q.size();
-  if (n < 1 || n > kPacketJoints || m.dq.size() != n || m.ddq.size() != n || m.tau_ext.size() != n)
+  if (n < 1 || n > kPacketJoints || m.dq.size() != n || m.ddq.size() != n || m.tau_ext.size() != n ||
+      (m.energy_in.size() != n && m.energy_in.size() != 0))
     return Status::kBadSize;
+  const bool has_energy = m.energy_in.size() == n;
   std::uint8_t* p = out->data();
   out->fill(0);
   PutU(p + 0, kPacketMagic, 4);
@@ -72,6 +75,7 @@ Status EncodePacket(const Message& m, const PacketHeader& h, PacketBytes* out) n
     PutF(p + kDq + 8 * j, m.dq(j));
     PutF(p + kDdq + 8 * j, m.ddq(j));
     PutF(p + kTau + 8 * j, m.tau_ext(j));
+    PutF(p + kEnergy + 8 * j, has_energy ? m.energy_in(j) : 0.0);
   }
   PutU(p + kCrc, Crc32(p, kCrc), 4);
   return Status::kOk;
@@ -88,6 +92,7 @@ const char* ToString(PacketVerdict v) noexcept {
     case PacketVerdict::kWrongJointCount: return "wrong joint count";
     case PacketVerdict::kBadStatus: return "bad status";
     case PacketVerdict::kNotFinite: return "non-finite value";
+    case PacketVerdict::kNegativeEnergy: return "negative energy";
     case PacketVerdict::kOldSequence: return "old or repeated sequence";
     case PacketVerdict::kCount: break;
   }
@@ -115,6 +120,8 @@ PacketVerdict PacketDecoder::Decode(const std::uint8_t* p, std::size_t size, Mes
       if (off == 32) continue;  // the echoed sequence is an integer
       if (!std::isfinite(GetF(p + off))) return PacketVerdict::kNotFinite;
     }
+    for (std::size_t off = kEnergy; off < kCrc; off += 8)
+      if (GetF(p + off) < 0.0) return PacketVerdict::kNegativeEnergy;
     if (GetU(p + 16, 8) <= newest_ && !restart_allowed_) return PacketVerdict::kOldSequence;
     return PacketVerdict::kAccepted;
   }();
@@ -124,12 +131,13 @@ PacketVerdict PacketDecoder::Decode(const std::uint8_t* p, std::size_t size, Mes
   newest_ = GetU(p + 16, 8);
   m->sequence = newest_;
   m->t = GetF(p + 24);
-  for (JointVector* v : {&m->q, &m->dq, &m->ddq, &m->tau_ext}) v->resize(joints_);
+  for (JointVector* v : {&m->q, &m->dq, &m->ddq, &m->tau_ext, &m->energy_in}) v->resize(joints_);
   for (int j = 0; j < joints_; ++j) {
     m->q(j) = GetF(p + kQ + 8 * j);
     m->dq(j) = GetF(p + kDq + 8 * j);
     m->ddq(j) = GetF(p + kDdq + 8 * j);
     m->tau_ext(j) = GetF(p + kTau + 8 * j);
+    m->energy_in(j) = GetF(p + kEnergy + 8 * j);
   }
   h->role = peer_role_;
   h->status = static_cast<Status>(p[8]);

@@ -3,11 +3,11 @@
 // little-endian layout with a CRC-32, and the decoder that decides what a receiving side may
 // use.
 //
-// Layout, version 1 (offsets in bytes; integers little-endian, doubles IEEE 754 binary64 sent as
+// Layout, version 2 (offsets in bytes; integers little-endian, doubles IEEE 754 binary64 sent as
 // their bit pattern, little-endian):
 //
 //    0  u32  magic "S4CL" (the bytes 'S' '4' 'C' 'L')
-//    4  u16  version (1)
+//    4  u16  version (2; version 1 had no energy_in and ended at byte 284)
 //    6  u8   role of the sender (0 leader, 1 follower)
 //    7  u8   joint count n (1..kPacketJoints)
 //    8  u8   the sender's Status of this cycle (controller/common.h)
@@ -21,8 +21,11 @@
 //  112  f64  dq[kPacketJoints] [rad/s]
 //  168  f64  ddq[kPacketJoints] [rad/s^2]
 //  224  f64  tau_ext[kPacketJoints] [N m]
-//  280  u32  CRC-32 (IEEE 802.3, as zlib's crc32) of bytes 0..279
-//  284       end: kPacketSize
+//  280  f64  energy_in[kPacketJoints] [J]: the sender's passivity observer's E_in
+//            (controller/teleop/passivity.h), cumulative, finite and >= 0; all zero from a
+//            sender that does not observe (an empty Message::energy_in)
+//  336  u32  CRC-32 (IEEE 802.3, as zlib's crc32) of bytes 0..335
+//  340       end: kPacketSize
 //
 // The echo lets the peer measure the round trip from its own clock: RTT = now - echoed time -
 // hold. Every packet is the same size whatever the joint count, so a truncated or padded
@@ -39,8 +42,8 @@
 namespace s4c::hw {
 
 inline constexpr int kPacketJoints = 7;
-inline constexpr std::size_t kPacketSize = 284;
-inline constexpr std::uint16_t kPacketVersion = 1;
+inline constexpr std::size_t kPacketSize = 340;
+inline constexpr std::uint16_t kPacketVersion = 2;
 inline constexpr std::uint32_t kPacketMagic = 0x4C433453u;  // "S4CL" read little-endian
 
 using PacketBytes = std::array<std::uint8_t, kPacketSize>;
@@ -61,7 +64,8 @@ struct PacketHeader {
 std::uint32_t Crc32(const std::uint8_t* data, std::size_t size) noexcept;
 
 /// Writes `m` with `header` into `out`. The message's vectors must have the same size n,
-/// 1 <= n <= kPacketJoints; returns kBadSize (and writes nothing) otherwise. Real-time safe.
+/// 1 <= n <= kPacketJoints (energy_in may also be empty: sent as zeros); returns kBadSize (and
+/// writes nothing) otherwise. Real-time safe.
 Status EncodePacket(const Message& m, const PacketHeader& header, PacketBytes* out) noexcept;
 
 /// Why the decoder refused a datagram (kAccepted: it did not).
@@ -75,13 +79,14 @@ enum class PacketVerdict : std::uint8_t {
   kWrongJointCount,
   kBadStatus,     ///< a status byte that names no Status
   kNotFinite,
+  kNegativeEnergy,  ///< an E_in below zero: the observer's inputs only grow from zero
   kOldSequence,   ///< a sequence at or below the newest accepted one: late, reordered or repeated
   kCount
 };
 const char* ToString(PacketVerdict v) noexcept;
 
 /// Decodes what one peer sends: a datagram is accepted only if it is well formed, from the
-/// expected role with the expected joint count, finite, and newer than every packet accepted
+/// expected role with the expected joint count, finite, with no negative energy, and newer than every packet accepted
 /// before, so the newest packet wins and a repeated or reordered one is never applied. Each
 /// refusal is counted by its reason. Checks run in the order of PacketVerdict: the checksum
 /// comes before the fields it protects, so a packet damaged in transit counts as a checksum

@@ -57,7 +57,8 @@ UdpLink::UdpLink(const UdpLinkConfig& c)
   getsockname(fd_, reinterpret_cast<sockaddr*>(&bound), &len);
   local_port_ = ntohs(bound.sin_port);
   if (!c.peer.empty()) SetPeer(c.peer);
-  for (JointVector* v : {&newest_.q, &newest_.dq, &newest_.ddq, &newest_.tau_ext}) v->setZero(joints_);
+  for (JointVector* v : {&newest_.q, &newest_.dq, &newest_.ddq, &newest_.tau_ext, &newest_.energy_in})
+    v->setZero(joints_);
 }
 
 UdpLink::~UdpLink() {

@@ -5,6 +5,7 @@
 // refused by name, and no allocation.
 
 #include <s4c/hw/impairment.h>
+#include <s4c/hw/packet.h>
 #include "tests/support/alloc_guard.h"
 
 #include <gmock/gmock.h>
@@ -22,7 +23,7 @@ namespace {
 using ::testing::HasSubstr;
 
 constexpr double kPeriod = 0.002;  // the link's 500 Hz
-constexpr std::size_t kSize = 284;
+constexpr std::size_t kSize = kPacketSize;  // the link's datagrams
 
 // Datagram k: bytes that differ from every other datagram's.
 std::array<std::uint8_t, kSize> Payload(std::uint64_t k) {

@@ -19,12 +19,13 @@ Message MakeMessage(std::uint64_t sequence, int n = 4) {
   Message m;
   m.sequence = sequence;
   m.t = 0.002 * static_cast<double>(sequence);
-  for (JointVector* v : {&m.q, &m.dq, &m.ddq, &m.tau_ext}) v->resize(n);
+  for (JointVector* v : {&m.q, &m.dq, &m.ddq, &m.tau_ext, &m.energy_in}) v->resize(n);
   for (int j = 0; j < n; ++j) {
     m.q(j) = 0.1 * (j + 1) + 1e-3 * static_cast<double>(sequence);
     m.dq(j) = -0.5 * j;
     m.ddq(j) = 3.0 + j;
     m.tau_ext(j) = -1.25 * (j + 1);
+    m.energy_in(j) = 0.75 * j + 1e-4 * static_cast<double>(sequence);  // joint 0 may be exactly 0
   }
   return m;
 }
@@ -52,22 +53,46 @@ TEST(Packet, Crc32IsTheIeeeCheckValue) {
   EXPECT_EQ(Crc32(reinterpret_cast<const std::uint8_t*>(s), 9), 0xCBF43926u);
 }
 
+double DoubleAt(const PacketBytes& b, std::size_t off) {
+  std::uint64_t bits = 0;
+  for (int i = 0; i < 8; ++i) bits |= static_cast<std::uint64_t>(b[off + i]) << (8 * i);
+  double x;
+  std::memcpy(&x, &bits, 8);
+  return x;
+}
+
 TEST(Packet, LayoutIsLittleEndianAndFixed) {
-  const PacketBytes b = Encode(MakeMessage(0x0102030405060708ull));
-  EXPECT_EQ(b.size(), 284u);
+  const Message m = MakeMessage(0x0102030405060708ull);
+  const PacketBytes b = Encode(m);
+  EXPECT_EQ(b.size(), 340u);
   EXPECT_EQ(std::string(b.begin(), b.begin() + 4), "S4CL");
-  EXPECT_EQ(b[4], 1);
-  EXPECT_EQ(b[5], 0);  // version 1, little-endian
+  EXPECT_EQ(b[4], 2);
+  EXPECT_EQ(b[5], 0);  // version 2, little-endian
   EXPECT_EQ(b[6], 0);  // leader
   EXPECT_EQ(b[7], 4);  // joints
   for (int i = 0; i < 8; ++i) EXPECT_EQ(b[16 + i], 8 - i) << i;  // sequence, low byte first
-  double q0;
-  std::uint64_t bits = 0;
-  for (int i = 0; i < 8; ++i) bits |= static_cast<std::uint64_t>(b[56 + i]) << (8 * i);
-  std::memcpy(&q0, &bits, 8);
-  EXPECT_EQ(q0, MakeMessage(0x0102030405060708ull).q(0));
-  for (int j = 4; j < kPacketJoints; ++j)
+  EXPECT_EQ(DoubleAt(b, 56), m.q(0));
+  EXPECT_EQ(DoubleAt(b, 224 + 8 * 3), m.tau_ext(3));
+  EXPECT_EQ(DoubleAt(b, 280 + 8 * 2), m.energy_in(2));
+  for (int j = 4; j < kPacketJoints; ++j) {
     for (int i = 0; i < 8; ++i) EXPECT_EQ(b[56 + 8 * j + i], 0) << "unused joint " << j;
+    for (int i = 0; i < 8; ++i) EXPECT_EQ(b[280 + 8 * j + i], 0) << "unused energy of joint " << j;
+  }
+  std::uint32_t crc = 0;
+  for (int i = 0; i < 4; ++i) crc |= static_cast<std::uint32_t>(b[336 + i]) << (8 * i);
+  EXPECT_EQ(crc, Crc32(b.data(), 336));
+}
+
+TEST(Packet, AnEmptyEnergyIsSentAsZeros) {
+  Message m = MakeMessage(3);
+  m.energy_in.resize(0);  // a sender without an observer
+  const PacketBytes b = Encode(m);
+  for (int j = 0; j < kPacketJoints; ++j) EXPECT_EQ(DoubleAt(b, 280 + 8 * j), 0.0) << j;
+  PacketDecoder d(PacketRole::kLeader, 4);
+  Message r;
+  PacketHeader h;
+  ASSERT_EQ(d.Decode(b.data(), b.size(), &r, &h), PacketVerdict::kAccepted);
+  EXPECT_EQ(r.energy_in, JointVector::Zero(4));
 }
 
 TEST(Packet, RoundTripIsBitExact) {
@@ -83,6 +108,7 @@ TEST(Packet, RoundTripIsBitExact) {
   EXPECT_EQ(r.dq, m.dq);
   EXPECT_EQ(r.ddq, m.ddq);
   EXPECT_EQ(r.tau_ext, m.tau_ext);
+  EXPECT_EQ(r.energy_in, m.energy_in);
   EXPECT_EQ(h.status, Status::kLinkLost);
   EXPECT_EQ(h.echo_sequence, 41u);
   EXPECT_EQ(h.echo_time, 0.5);
@@ -97,6 +123,9 @@ TEST(Packet, EncoderRefusesMismatchedOrOversizedVectors) {
   EXPECT_EQ(EncodePacket(m, {}, &b), Status::kBadSize);
   m = MakeMessage(1, 4);
   m.dq.resize(3);
+  EXPECT_EQ(EncodePacket(m, {}, &b), Status::kBadSize);
+  m = MakeMessage(1, 4);
+  m.energy_in.resize(3);
   EXPECT_EQ(EncodePacket(m, {}, &b), Status::kBadSize);
 }
 
@@ -115,7 +144,7 @@ TEST(Packet, EachRefusalIsCountedByItsReason) {
   Reseal(&b);
   expect(b, PacketVerdict::kWrongMagic);
   b = good;
-  b[4] = 2;
+  b[4] = 1;  // a version 1 sender's number on a packet of this size
   Reseal(&b);
   expect(b, PacketVerdict::kWrongVersion);
   b = good;
@@ -130,11 +159,18 @@ TEST(Packet, EachRefusalIsCountedByItsReason) {
   Message nan = MakeMessage(10);
   nan.tau_ext(2) = std::numeric_limits<double>::quiet_NaN();
   expect(Encode(nan), PacketVerdict::kNotFinite);
+  Message negative = MakeMessage(10);
+  negative.energy_in(3) = -1e-12;
+  expect(Encode(negative), PacketVerdict::kNegativeEnergy);
+  // An infinite energy is not finite before it is anything else.
+  Message infinite = MakeMessage(10);
+  infinite.energy_in(1) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(d.Decode(Encode(infinite).data(), kPacketSize, &r, &h), PacketVerdict::kNotFinite);
   // Nothing so far was applied: the message is still default.
   EXPECT_EQ(r.q.size(), 0);
   EXPECT_EQ(d.Decode(good.data(), good.size(), &r, &h), PacketVerdict::kAccepted);
   expect(good, PacketVerdict::kOldSequence);  // the same packet again
-  EXPECT_EQ(d.refused(), 9u);
+  EXPECT_EQ(d.refused(), 11u);
 }
 
 TEST(Packet, NewestWins) {
@@ -211,12 +247,18 @@ TEST(Packet, FuzzAcceptsNothingInvalid) {
   std::uint64_t newest = 0, invalid_accepted = 0;
   constexpr int kSealed = 200000;
   for (int i = 0; i < kSealed; ++i) {
+    // A restarted peer now and then, so that valid packets keep being accepted (the newest
+    // sequence would otherwise soon reach the top of the range and refuse nearly all).
+    if (i % 1000 == 0) {
+      sealed.ResetSequence();
+      newest = 0;
+    }
     PacketBytes b = Encode(MakeMessage(1 + rng() % 1000));
     if (rng() % 2) b[6] = static_cast<std::uint8_t>(rng() % 3);
     if (rng() % 2) b[7] = static_cast<std::uint8_t>(rng() % 9);
     if (rng() % 2) b[8] = static_cast<std::uint8_t>(rng() % 8);
     for (int k = static_cast<int>(rng() % 3); k > 0; --k) {
-      const std::size_t off = 24 + 8 * (rng() % 32);  // one of the doubles (or the echo's sequence)
+      const std::size_t off = 24 + 8 * (rng() % 39);  // one of the doubles (or the echo's sequence)
       const std::uint64_t pattern = rng() % 4 == 0 ? 0x7FF0000000000000ull | (rng() % 2) : rng();
       for (int j = 0; j < 8; ++j) b[off + j] = static_cast<std::uint8_t>(pattern >> (8 * j));
     }
@@ -224,7 +266,9 @@ TEST(Packet, FuzzAcceptsNothingInvalid) {
     if (sealed.Decode(b.data(), b.size(), &r, &h) != PacketVerdict::kAccepted) continue;
     bool valid = b[6] == 0 && b[7] == 4 && h.status <= Status::kFault && r.sequence > newest && std::isfinite(r.t) &&
                  std::isfinite(h.echo_time) && std::isfinite(h.echo_hold);
-    for (const JointVector* v : {&r.q, &r.dq, &r.ddq, &r.tau_ext}) valid = valid && v->size() == 4 && v->allFinite();
+    for (const JointVector* v : {&r.q, &r.dq, &r.ddq, &r.tau_ext, &r.energy_in})
+      valid = valid && v->size() == 4 && v->allFinite();
+    valid = valid && (r.energy_in.array() >= 0.0).all();
     if (!valid) ++invalid_accepted;
     newest = r.sequence;
   }
@@ -233,18 +277,20 @@ TEST(Packet, FuzzAcceptsNothingInvalid) {
   EXPECT_GT(sealed.count(PacketVerdict::kWrongJointCount), 1000u);
   EXPECT_GT(sealed.count(PacketVerdict::kBadStatus), 1000u);
   EXPECT_GT(sealed.count(PacketVerdict::kNotFinite), 1000u);
+  EXPECT_GT(sealed.count(PacketVerdict::kNegativeEnergy), 1000u);
   EXPECT_GT(sealed.count(PacketVerdict::kOldSequence), 1000u);
-  EXPECT_GT(sealed.count(PacketVerdict::kAccepted), 10u);
+  EXPECT_GT(sealed.count(PacketVerdict::kAccepted), 1000u);
   std::printf("fuzz, sealed packets with random fields: %d; accepted %llu, refused role %llu, joints %llu, status %llu, "
-              "non-finite %llu, old %llu\n",
+              "non-finite %llu, negative energy %llu, old %llu\n",
               kSealed, static_cast<unsigned long long>(sealed.count(PacketVerdict::kAccepted)),
               static_cast<unsigned long long>(sealed.count(PacketVerdict::kWrongRole)),
               static_cast<unsigned long long>(sealed.count(PacketVerdict::kWrongJointCount)),
               static_cast<unsigned long long>(sealed.count(PacketVerdict::kBadStatus)),
               static_cast<unsigned long long>(sealed.count(PacketVerdict::kNotFinite)),
+              static_cast<unsigned long long>(sealed.count(PacketVerdict::kNegativeEnergy)),
               static_cast<unsigned long long>(sealed.count(PacketVerdict::kOldSequence)));
   std::printf("fuzz: %llu datagrams; accepted %llu; refused: size %llu, magic %llu, version %llu, checksum %llu, "
-              "role %llu, joints %llu, status %llu, non-finite %llu, old %llu\n",
+              "role %llu, joints %llu, status %llu, non-finite %llu, negative energy %llu, old %llu\n",
               static_cast<unsigned long long>(fed), static_cast<unsigned long long>(d.count(PacketVerdict::kAccepted)),
               static_cast<unsigned long long>(d.count(PacketVerdict::kWrongSize)),
               static_cast<unsigned long long>(d.count(PacketVerdict::kWrongMagic)),
@@ -254,6 +300,7 @@ TEST(Packet, FuzzAcceptsNothingInvalid) {
               static_cast<unsigned long long>(d.count(PacketVerdict::kWrongJointCount)),
               static_cast<unsigned long long>(d.count(PacketVerdict::kBadStatus)),
               static_cast<unsigned long long>(d.count(PacketVerdict::kNotFinite)),
+              static_cast<unsigned long long>(d.count(PacketVerdict::kNegativeEnergy)),
               static_cast<unsigned long long>(d.count(PacketVerdict::kOldSequence)));
 }
 

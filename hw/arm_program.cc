@@ -51,7 +51,11 @@ std::string Bound(const std::string& local, int port) { return local.substr(0, l
 // atomics. Real-time safe: fixed arrays, relaxed atomics, the lock-free queue.
 class ArmProgram::Hooks final : public LoopHooks {
  public:
-  Hooks(ArmProgram& p, int dof) : p_(p), dof_(dof), last_tau_(JointVector::Zero(dof)) {}
+  Hooks(ArmProgram& p, int dof)
+      : min_observed_(JointVector::Constant(dof, std::numeric_limits<double>::infinity())),
+        p_(p),
+        dof_(dof),
+        last_tau_(JointVector::Zero(dof)) {}
 
   void BeforeCycle(const RunLoop& loop) override {
     if (p_.request_.exchange(false, std::memory_order_relaxed)) p_.side_->RequestLink();
@@ -119,6 +123,15 @@ class ArmProgram::Hooks final : public LoopHooks {
     put_joints(in.tau_ext);
     put(p_.clock_->last_lateness());
     put(static_cast<double>(side.saturated_joints()));
+    if (const PassivityObserver* pc = side.passivity()) {
+      put_joints(pc->energy_in());
+      put_joints(pc->energy_out());
+      put_joints(pc->observed());
+      put_joints(pc->dissipated());
+      for (int j = 0; j < dof_ && j < pc->observed().size(); ++j) min_observed_(j) = std::min(min_observed_(j), pc->observed()(j));
+    } else {
+      for (int c = 0; c < 4 * dof_; ++c) put(std::numeric_limits<double>::quiet_NaN());
+    }
     p_.backend_->RecordExtra(loop, &r.values[k]);
     r.count = static_cast<int>(p_.columns_.size());
     if (p_.log_) p_.log_->Push(r);
@@ -145,6 +158,7 @@ class ArmProgram::Hooks final : public LoopHooks {
   double time_linked_ = 0.0;
   bool ever_linked_ = false;
   DurationHistogram rtt_;
+  JointVector min_observed_;  // the smallest W per joint so far [J]
 
  private:
   ArmProgram& p_;
@@ -244,6 +258,13 @@ ArmProgram::ArmProgram(const Deployment& d, const ArmBackendFactory& backend) : 
   // Bit j set: the supervisor clamped joint j+1's torque at its limit this cycle (exact in a
   // double up to 2^53, far past kMaxDof bits).
   columns_.push_back("saturated[1]");
+  // The passivity observer at this side's port (controller/teleop/passivity.h): the energy the
+  // arm put into the channel, the energy the channel gave out, W = the peer's input received
+  // less this side's output, and what the passivity controller dissipated. Cumulative.
+  joints("E_in", "J");
+  joints("E_out", "J");
+  joints("W", "J");
+  joints("dissipated", "J");
   for (const std::string& c : backend_->ExtraColumns()) columns_.push_back(c);
   if (static_cast<int>(columns_.size()) > LogRecord::kMaxValues)
     throw ConfigError(d.file + ": the side's log has " + std::to_string(columns_.size()) + " columns, more than a log record's " +
@@ -354,6 +375,16 @@ ArmRunSummary ArmProgram::Finish() {
     s.rtt_median = hooks_->rtt_.Quantile(0.5);
     s.rtt_max = hooks_->rtt_.max();
   }
+  s.passivity_controller = deployment_.controller.side.passivity.controller;
+  if (const PassivityObserver* pc = side_->passivity()) {
+    s.dissipated_total = 0.0;
+    for (int j = 0; j < pc->dissipated().size(); ++j) {
+      // A run that never cycled has no smallest W.
+      s.min_observed.push_back(s.cycles ? hooks_->min_observed_(j) : std::numeric_limits<double>::quiet_NaN());
+      s.dissipated.push_back(pc->dissipated()(j));
+      s.dissipated_total += pc->dissipated()(j);
+    }
+  }
   s.faulted_cycles = loop_->faulted_cycles();
   s.first_fault = loop_->DescribeFirstFault();
   s.realtime_warning = realtime_report_.warning;
@@ -383,6 +414,13 @@ std::string ArmRunSummary::Text() const {
   t += ", peer restarts " + std::to_string(peer_restarts) + "\n";
   t += rtt_median >= 0 ? "  round trip: median " + Fmt("%.3f", rtt_median * 1e3) + " ms, max " + Fmt("%.3f", rtt_max * 1e3) + " ms\n"
                        : std::string("  round trip: never measured\n");
+  auto list = [](const std::vector<double>& v) {
+    std::string l;
+    for (std::size_t i = 0; i < v.size(); ++i) l += (i ? ", " : "") + Fmt("%.4g", v[i]);
+    return l;
+  };
+  t += std::string("  passivity: controller ") + (passivity_controller ? "on" : "off") + "; smallest W per joint [J] " +
+       list(min_observed) + "; dissipated " + Fmt("%.4g", dissipated_total) + " J (" + list(dissipated) + ")\n";
   t += "  faults: " + std::to_string(faulted_cycles) + " cycles" + (first_fault.empty() ? "" : "; first: " + first_fault) + "\n";
   t += "  log: " + std::to_string(log_rows) + " rows, " + std::to_string(log_dropped) + " dropped";
   if (!realtime_warning.empty()) t += "\n  realtime: " + realtime_warning;
@@ -392,6 +430,11 @@ std::string ArmRunSummary::Text() const {
 
 std::string ArmRunSummary::Json() const {
   auto num = [](double v) { return std::isfinite(v) ? Fmt("%.9g", v) : std::string("null"); };
+  auto array = [&](const std::vector<double>& v) {
+    std::string a = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) a += (i ? ", " : "") + num(v[i]);
+    return a + "]";
+  };
   std::string j = "{\"program\": \"s4c-arm\", \"role\": " + JsonString(role) + ", \"architecture\": " + JsonString(architecture) +
                   ", \"local\": " + JsonString(local) + ", \"peer\": " + JsonString(peer) + ", \"cycles\": " + std::to_string(cycles) +
                   ", \"clock\": " + clock.Json() + ", \"transitions\": [";
@@ -407,7 +450,10 @@ std::string ArmRunSummary::Json() const {
   for (std::size_t i = 0; i < refused_by_reason.size(); ++i)
     j += std::string(i ? ", " : "") + JsonString(refused_by_reason[i].first) + ": " + std::to_string(refused_by_reason[i].second);
   j += "}, \"peer_restarts\": " + std::to_string(peer_restarts) + "}, \"rtt_median\": " + (rtt_median >= 0 ? num(rtt_median) : "null") +
-       ", \"rtt_max\": " + (rtt_max >= 0 ? num(rtt_max) : "null") + ", \"faulted_cycles\": " + std::to_string(faulted_cycles) +
+       ", \"rtt_max\": " + (rtt_max >= 0 ? num(rtt_max) : "null") + ", \"passivity\": {\"controller\": " +
+       (passivity_controller ? "true" : "false") + ", \"min_observed\": " + array(min_observed) +
+       ", \"dissipated\": " + array(dissipated) + ", \"dissipated_total\": " + num(dissipated_total) + "}" +
+       ", \"faulted_cycles\": " + std::to_string(faulted_cycles) +
        ", \"first_fault\": " + JsonString(first_fault) + ", \"log_rows\": " + std::to_string(log_rows) +
        ", \"log_dropped\": " + std::to_string(log_dropped) + ", \"realtime_warning\": " + JsonString(realtime_warning) +
        ", \"arm_event\": " + JsonString(arm_event) + "}";

@@ -109,6 +109,12 @@ struct ArmRunSummary {
   std::uint64_t packets_sent = 0, send_errors = 0, packets_accepted = 0, packets_refused = 0, peer_restarts = 0;
   std::vector<std::pair<std::string, std::uint64_t>> refused_by_reason;  ///< nonzero reasons only
   double rtt_median = -1, rtt_max = -1;   ///< [s]; negative: never measured
+  /// The passivity observer at this side (controller/teleop/passivity.h): whether its
+  /// controller was on, the smallest W per joint over the run [J] (negative: the channel gave
+  /// out more than it was given there), and the energy the controller dissipated [J].
+  bool passivity_controller = false;
+  std::vector<double> min_observed, dissipated;
+  double dissipated_total = 0.0;
   std::uint64_t faulted_cycles = 0;
   std::string first_fault;                ///< "" without a fault
   std::uint64_t log_rows = 0, log_dropped = 0;

@@ -96,11 +96,12 @@ class SpscQueue {
   std::uint64_t cached_head_ = 0;
 };
 
-/// One row of a log: up to kMaxValues numbers. The door rehearsal's 4-joint leader logs 52
-/// (the hand's pose, target and force besides the side's own); 64 leaves room for one more
-/// backend's columns at 8 MB for the default queue.
+/// One row of a log: up to kMaxValues numbers. The door rehearsal's 4-joint leader logs 68
+/// (the hand's pose, target and force and the passivity observer's four energies per joint
+/// besides the side's own); 96 leaves room for a 7-joint side with the sim's truth (95) at
+/// 13 MB for the default queue.
 struct LogRecord {
-  static constexpr int kMaxValues = 64;
+  static constexpr int kMaxValues = 96;
   int count = 0;
   std::array<double, kMaxValues> values;
 };

@@ -113,6 +113,20 @@ TEST(Deployment, ArmDependentSizesAndBlocksAreChecked) {
   EXPECT_NE(e.find(path + ":2: arm: "), std::string::npos) << e;
 }
 
+// The passivity controller is off unless the controller block switches it on, as in a
+// scenario's; a misspelt key in its block is refused by file, line and key.
+TEST(Deployment, ThePassivityControllerIsSwitchedOnInTheControllerBlock) {
+  EXPECT_FALSE(LoadDeployment(WriteFile("pc_default.yaml", Minimal(""))).controller.side.passivity.controller);
+  const Deployment on = LoadDeployment(WriteFile("pc_on.yaml", Minimal("controller:\n  passivity: {controller: on}\n")));
+  EXPECT_TRUE(on.controller.side.passivity.controller);
+  const std::string path = WriteFile("pc_typo.yaml", Minimal("controller:\n  passivity: {controler: on}\n"));
+  const std::string e = LoadError(path);
+  EXPECT_NE(e.find(path + ":6: controller.passivity.controler: unknown key"), std::string::npos) << e;
+  const std::string bad = WriteFile("pc_bad.yaml", Minimal("controller:\n  passivity: {controller: maybe}\n"));
+  EXPECT_NE(LoadError(bad).find(bad + ":6: controller.passivity.controller: expected true or false"), std::string::npos)
+      << LoadError(bad);
+}
+
 // The barrett block is checked where the other blocks are (s4c::arm, no libbarrett), by
 // file:line:key, whichever program reads the file.
 TEST(Deployment, BarrettBlockIsCheckedByFileLineAndKey) {
@@ -352,6 +366,30 @@ TEST(ArmPrograms, LeaderAndFollowerSyncLinkAndTrackOverUdp) {
     for (const LinkTransition& x : s->transitions) EXPECT_LT(x.max_torque_step, 3.0) << ToString(x.from) << " -> " << ToString(x.to);
   }
   EXPECT_TRUE(fs::exists(out / "leader" / kSummaryFile));
+
+  // The passivity observer at each side: its four energies per joint in the log, its smallest
+  // W and dissipated energy in the summary. The controller is off by default: nothing is
+  // dissipated. The leader's E_in reached the follower in the packets: what the follower took
+  // last is at most what the leader had put in by its end, and not nothing.
+  for (const ArmProgram* p : {&leader, &follower}) {
+    const std::vector<std::string>& c = p->columns();
+    for (const char* name : {"E_in.J1[J]", "E_out.J4[J]", "W.J2[J]", "dissipated.J3[J]"})
+      EXPECT_NE(std::find(c.begin(), c.end(), name), c.end()) << name;
+  }
+  for (const ArmRunSummary* s : {&l, &f}) {
+    EXPECT_FALSE(s->passivity_controller);
+    ASSERT_EQ(s->min_observed.size(), 4u);
+    ASSERT_EQ(s->dissipated.size(), 4u);
+    EXPECT_EQ(s->dissipated_total, 0.0);
+    for (int j = 0; j < 4; ++j) EXPECT_LE(s->min_observed[j], 0.0);  // W starts at 0
+  }
+  const JointVector& put_in = leader.side().passivity()->energy_in();
+  const JointVector& received = follower.side().passivity()->peer_in();
+  EXPECT_GT(put_in.sum(), 0.0);
+  for (int j = 0; j < 4; ++j) EXPECT_LE(received(j), put_in(j)) << "J" << j + 1;
+  EXPECT_GT(received.sum(), 0.5 * put_in.sum());
+  const std::string json = l.Json();
+  EXPECT_NE(json.find("\"passivity\": {\"controller\": false, \"min_observed\": ["), std::string::npos) << json;
 
   // The metrics of the linked part, by the lockstep's scoring, against the lockstep trial of the
   // same scenario, magnitude, trial and seed over the same operator time.

@@ -11,7 +11,11 @@
 //     with the restarted leader on the same port;
 //   - an impaired link (20 % loss, 50 ms + 10 ms jitter, 5 % corruption): nothing faults, the
 //     sides hold, every corrupted packet is refused and the counters add up; a light impairment
-//     (5 % loss, 10 ms + 2 ms) stays linked and tracks as the lockstep with the same link.
+//     (5 % loss, 10 ms + 2 ms) stays linked and tracks as the lockstep with the same link;
+//   - 50 ms one way each way, 2c-GC, with the passivity controller on (controller/teleop/
+//     passivity.h): 20 s of free motion, linked throughout, no fault, and the energy each
+//     side's observer logs (its E_in travelling in the packets) keeps W >= 0 at every joint and
+//     cycle; with it off, the same run faults and the observer's W goes negative.
 
 #include <s4c/hw/sim_backend.h>
 #include <s4c/scenarios/config.h>
@@ -34,6 +38,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -610,6 +615,164 @@ TEST(DeploymentE2e, ALightlyImpairedLinkStaysLinkedAndTracks) {
                 c.deployed.tracking_nrmse(j), c.lockstep.tracking_nrmse(j));
     EXPECT_NEAR(c.deployed.tracking_nrmse(j), c.lockstep.tracking_nrmse(j), 0.25 * c.lockstep.tracking_nrmse(j) + 1.0) << "J" << j + 1;
   }
+  RemoveIfPassed(p.dir);
+}
+
+// The passivity controller keeps the observed W = E_in_peer - E_out of every joint at zero or
+// above by construction: whenever this cycle's output would take W below zero it removes exactly
+// the excess (passivity.cc), and W starts at 0. So the only negative W the log may show is the
+// rounding of that subtraction, far below a joule's 1e-9 at the run's energies (tens of J at
+// most): kEnergyBound. (The true channel energy lags the observer's accounting by at most one
+// cycle's output at the torque limit, tau_max dq dt ~ 0.1 J; the observer's own W has no such
+// lag, which is what the log shows and this test bounds.)
+constexpr double kEnergyBound = 1e-9;  // [J]
+
+struct Energies {
+  double min_w = std::numeric_limits<double>::infinity();
+  int min_joint = -1;
+  double min_t = 0, e_in_final = 0, peer_in_final = 0, dissipated = 0;
+  std::vector<double> e_in_last;  // per joint, the last row's E_in [J]
+  std::vector<double> peer_in_last;  // per joint, the last row's W + E_out: the peer's E_in received [J]
+};
+
+// Reads one side's energy columns; fails the test on a non-finite value or an E_in, E_out or
+// dissipated energy that ever decreases (the observer's counters only grow).
+Energies ReadEnergies(const fs::path& log, const std::string& role) {
+  const Csv c = ReadCsv(log / "side.csv");
+  Energies e;
+  const int t = c.Column("t");
+  for (int j = 0; j < 4; ++j) {
+    const std::string J = ".J" + std::to_string(j + 1);
+    const int in = c.Column("E_in" + J), out = c.Column("E_out" + J), w = c.Column("W" + J), d = c.Column("dissipated" + J);
+    double last_in = 0, last_out = 0, last_d = 0;
+    for (const auto& r : c.rows) {
+      EXPECT_TRUE(std::isfinite(r[in]) && std::isfinite(r[out]) && std::isfinite(r[w]) && std::isfinite(r[d])) << role << " t = " << r[t];
+      EXPECT_GE(r[in], last_in) << role << " E_in" << J << " t = " << r[t];
+      EXPECT_GE(r[out], last_out) << role << " E_out" << J << " t = " << r[t];
+      EXPECT_GE(r[d], last_d) << role << " dissipated" << J << " t = " << r[t];
+      last_in = r[in];
+      last_out = r[out];
+      last_d = r[d];
+      if (r[w] < e.min_w) {
+        e.min_w = r[w];
+        e.min_joint = j;
+        e.min_t = r[t];
+      }
+    }
+    if (c.rows.empty()) continue;
+    e.e_in_last.push_back(c.rows.back()[in]);
+    e.peer_in_last.push_back(c.rows.back()[w] + c.rows.back()[out]);
+    e.e_in_final += c.rows.back()[in];
+    e.peer_in_final += e.peer_in_last.back();
+    e.dissipated += c.rows.back()[d];
+  }
+  std::printf("%s: smallest W %.3g J (J%d at t = %.3f s); E_in %.3f J, peer's E_in received %.3f J, dissipated %.3f J\n",
+              role.c_str(), e.min_w, e.min_joint + 1, e.min_t, e.e_in_final, e.peer_in_final, e.dissipated);
+  return e;
+}
+
+// One-way delay through the relay, free motion at Cf = 0.3 (as FreeMotion above), 20 s of the
+// operator's motion after linking, and the deployment files' passivity controller `pc`.
+// link_policy.max_delay is raised to 0.2 s: the policy's 50 ms would hold at a 50 ms path
+// (the measured one-way delay is half the round trip, a cycle or two over the path's).
+constexpr double kOperated = 20.0;
+std::function<void(YAML::Node&)> DelayedFreeMotion(bool pc) {
+  return [pc](YAML::Node& n) {
+    n["sim"]["scenario"] = Scenario("free_motion_cf0.3.yaml");
+    n["controller"]["force_gain"] = 0.3;
+    n["controller"]["passivity"]["controller"] = pc;
+    n["controller"]["link_policy"]["max_delay"] = 0.2;
+  };
+}
+
+// Linked once and never lost until the leader's end: the leader never holds (it stops first),
+// the follower holds once, on the leader's silence at the end.
+void ExpectLinkedThroughout(const Pair& p) {
+  for (const json& x : p.leader["transitions"]) EXPECT_NE(x["to"], "hold") << "leader at t = " << x["t"];
+  int holds = 0;
+  for (const json& x : p.follower["transitions"]) holds += x["to"] == "hold" ? 1 : 0;
+  EXPECT_LE(holds, 1) << "the follower held while the leader ran";
+  if (holds == 1) {
+    EXPECT_EQ(p.follower["transitions"].back()["to"], "hold");
+  }
+}
+
+void DelayedWithPassivity(const std::string& architecture, const std::string& name) {
+  // The link takes about 0.8 s (the sync move, 0.2 s of steady reception, the 0.5 s ramp, and
+  // the delay at each step); then the operator's 20 s.
+  const Pair p = RunLinkedPair(name, "leader_free_motion.yaml", "follower_free_motion.yaml", architecture, kOperated + 2.0,
+                               {"--delay", "50"}, DelayedFreeMotion(true));
+  ExpectCleanRun(p);
+  ExpectLinkedThroughout(p);
+  for (const json* s : {&p.leader, &p.follower}) {
+    EXPECT_TRUE((*s)["passivity"]["controller"].get<bool>());
+    // 100 ms and up to a cycle at each end and the relay's own wake-up.
+    EXPECT_NEAR((*s)["rtt_median"].get<double>(), 0.103, 0.004) << (*s)["role"];
+    EXPECT_GT((*s)["time_linked"].get<double>(), kOperated) << (*s)["role"];
+  }
+  const Energies l = ReadEnergies(p.dir / "leader", "leader"), f = ReadEnergies(p.dir / "follower", "follower");
+  for (const auto* e : {&l, &f}) EXPECT_GE(e->min_w, -kEnergyBound);
+  for (int j = 0; j < 4; ++j) {
+    // The summary's smallest W is the log's.
+    for (const json* s : {&p.leader, &p.follower}) EXPECT_GE((*s)["passivity"]["min_observed"][j].get<double>(), -kEnergyBound);
+    // Each side's E_in reached the other through the packets: what the follower last received
+    // of the leader's is at most what the leader had put in by its end, and most of it (the
+    // leader's last 50 ms are in flight, and the follower's log covers the leader's end).
+    EXPECT_LE(f.peer_in_last[j], l.e_in_last[j] + 1e-12) << "J" << j + 1;
+    EXPECT_GE(f.peer_in_last[j], 0.9 * l.e_in_last[j] - 1e-6) << "J" << j + 1;
+  }
+  // The operator's motion put energy into the channel at the leader, so W was tested on a
+  // working channel (the follower in free space puts in little: 0.01 J measured with 2c-GC).
+  EXPECT_GT(l.e_in_final, 0.5);
+  // Tracking, against the lockstep with the same delay (25 cycles) and the controller on.
+  const Compared c = CompareWithLockstep(p, "free_motion_cf0.3.yaml", architecture, [](scenarios::ExperimentConfig& config) {
+    config.bilateral.link.delay_cycles = 25;
+    for (ArmSideConfig* side : {&config.bilateral.leader, &config.bilateral.follower}) {
+      side->passivity.controller = true;
+      side->link_policy.max_delay = 0.2;
+    }
+  });
+  ASSERT_GT(c.operated, kOperated - 1.0);
+  EXPECT_EQ(c.lockstep.faults, 0);
+  for (int j = 0; j < 4; ++j) {
+    std::printf("%s J%d tracking NRMSE at 50 ms, PC on: deployed %.3f %%, lockstep with the same delay %.3f %%\n",
+                architecture.c_str(), j + 1, c.deployed.tracking_nrmse(j), c.lockstep.tracking_nrmse(j));
+    // As the undelayed runs above: within a quarter of the lockstep's figure plus one point.
+    EXPECT_NEAR(c.deployed.tracking_nrmse(j), c.lockstep.tracking_nrmse(j), 0.25 * c.lockstep.tracking_nrmse(j) + 1.0) << "J" << j + 1;
+  }
+  RemoveIfPassed(p.dir);
+}
+
+// With 4c-DC the passivity controller as it stands does not keep this run up: the leader's J4
+// trips its velocity guard 1.6 s after linking with it on (0.56 s with it off), as in the
+// lockstep with the same delay (2.06 s with it on, 0.55 s off; `s4c evaluate` of
+// free_motion_cf0.3 with `link: {delay_cycles: 25}`), so there is no 4c-DC test of it here.
+TEST(DeploymentE2e, FreeMotion2cGcAt50msWithThePassivityControllerStaysLinkedAndPassive) {
+  DelayedWithPassivity("2c-GC", "pc50_2cgc");
+}
+
+// The same run without the passivity controller: the channel generates energy (the observer's
+// W falls below zero: by 0.42 to 0.45 J at the leader's J4 and 1.1 to 1.3 J at the follower's,
+// measured in 6 runs) and J4's velocity guard trips about 1.2 s after linking (leader time
+// 1.99 to 2.00 s in 6 of 6 runs; the lockstep with the same delay at 1.18 s), first at the
+// leader.
+TEST(DeploymentE2e, FreeMotion2cGcAt50msWithoutThePassivityControllerFaults) {
+  const Pair p = RunPair("pc50_off_2cgc", "leader_free_motion.yaml", "follower_free_motion.yaml", "2c-GC", 4.0, {"--delay", "50"},
+                         DelayedFreeMotion(false));
+  EXPECT_EQ(p.leader_code, 3);  // faulted cycles
+  EXPECT_TRUE(p.leader["ever_linked"].get<bool>());
+  EXPECT_GT(p.leader["faulted_cycles"].get<int>(), 0);
+  EXPECT_NE(p.leader["first_fault"].get<std::string>().find("velocity limit"), std::string::npos) << p.leader["first_fault"];
+  double smallest = 0;
+  for (const json* s : {&p.leader, &p.follower}) {
+    EXPECT_FALSE((*s)["passivity"]["controller"].get<bool>());
+    EXPECT_EQ((*s)["passivity"]["dissipated_total"].get<double>(), 0.0);
+    for (const json& w : (*s)["passivity"]["min_observed"]) smallest = std::min(smallest, w.get<double>());
+  }
+  const Energies l = ReadEnergies(p.dir / "leader", "leader"), f = ReadEnergies(p.dir / "follower", "follower");
+  // The summary's smallest W is the log's (the summary prints 9 digits).
+  EXPECT_NEAR(smallest, std::min(l.min_w, f.min_w), 1e-8 * std::fabs(smallest));
+  EXPECT_LT(smallest, -0.1);
   RemoveIfPassed(p.dir);
 }
 

@@ -52,7 +52,8 @@ std::string LoadError(const std::string& path) {
 
 TEST(Deployment, ExamplesLoad) {
   for (const char* f : {"leader_free_motion.yaml", "follower_free_motion.yaml", "leader_hard_contact.yaml",
-                        "follower_hard_contact.yaml", "leader_door.yaml", "follower_door.yaml"}) {
+                        "follower_hard_contact.yaml", "leader_door.yaml", "follower_door.yaml", "leader_delayed.yaml",
+                        "follower_delayed.yaml"}) {
     const Deployment d = LoadDeployment(Deploy(f));
     EXPECT_TRUE(fs::exists(d.arm)) << f;
     EXPECT_TRUE(fs::exists(d.parameters)) << f << ": " << d.parameters;
@@ -65,6 +66,11 @@ TEST(Deployment, ExamplesLoad) {
   EXPECT_EQ(l.controller.architecture, "4c-DC");
   EXPECT_EQ(fs::path(l.parameters).filename(), "leader_coulomb.yaml");
   EXPECT_EQ(LoadDeployment(Deploy("leader_door.yaml")).sim.operator_kind, SimOperator::kDoor);
+  for (const char* f : {"leader_delayed.yaml", "follower_delayed.yaml"}) {
+    const Deployment d = LoadDeployment(Deploy(f));
+    EXPECT_TRUE(d.controller.side.passivity.controller) << f;
+    EXPECT_GT(d.controller.side.link_policy.max_delay, 0.05) << f;  // over the rehearsal's 50 ms
+  }
 }
 
 TEST(Deployment, UnknownKeyNamesFileLineAndTheAllowedKeys) {

@@ -52,7 +52,8 @@ std::string LoadError(const std::string& path) {
 
 TEST(Deployment, ExamplesLoad) {
   for (const char* f : {"leader_free_motion.yaml", "follower_free_motion.yaml", "leader_hard_contact.yaml",
-                        "follower_hard_contact.yaml", "leader_door.yaml", "follower_door.yaml"}) {
+                        "follower_hard_contact.yaml", "leader_door.yaml", "follower_door.yaml", "leader_delayed.yaml",
+                        "follower_delayed.yaml"}) {
     const Deployment d = LoadDeployment(Deploy(f));
     EXPECT_TRUE(fs::exists(d.arm)) << f;
     EXPECT_TRUE(fs::exists(d.parameters)) << f << ": " << d.parameters;
@@ -65,6 +66,11 @@ TEST(Deployment, ExamplesLoad) {
   EXPECT_EQ(l.controller.architecture, "4c-DC");
   EXPECT_EQ(fs::path(l.parameters).filename(), "leader_coulomb.yaml");
   EXPECT_EQ(LoadDeployment(Deploy("leader_door.yaml")).sim.operator_kind, SimOperator::kDoor);
+  for (const char* f : {"leader_delayed.yaml", "follower_delayed.yaml"}) {
+    const Deployment d = LoadDeployment(Deploy(f));
+    EXPECT_TRUE(d.controller.side.passivity.controller) << f;
+    EXPECT_GT(d.controller.side.link_policy.max_delay, 0.05) << f;  // over the rehearsal's 50 ms
+  }
 }
 
 TEST(Deployment, UnknownKeyNamesFileLineAndTheAllowedKeys) {
@@ -111,6 +117,20 @@ TEST(Deployment, ArmDependentSizesAndBlocksAreChecked) {
   path = WriteFile("arm.yaml", "role: leader\narm: nowhere.yaml\nlink: {peer: 127.0.0.1:1}\n");
   e = LoadError(path);
   EXPECT_NE(e.find(path + ":2: arm: "), std::string::npos) << e;
+}
+
+// The passivity controller is off unless the controller block switches it on, as in a
+// scenario's; a misspelt key in its block is refused by file, line and key.
+TEST(Deployment, ThePassivityControllerIsSwitchedOnInTheControllerBlock) {
+  EXPECT_FALSE(LoadDeployment(WriteFile("pc_default.yaml", Minimal(""))).controller.side.passivity.controller);
+  const Deployment on = LoadDeployment(WriteFile("pc_on.yaml", Minimal("controller:\n  passivity: {controller: on}\n")));
+  EXPECT_TRUE(on.controller.side.passivity.controller);
+  const std::string path = WriteFile("pc_typo.yaml", Minimal("controller:\n  passivity: {controler: on}\n"));
+  const std::string e = LoadError(path);
+  EXPECT_NE(e.find(path + ":6: controller.passivity.controler: unknown key"), std::string::npos) << e;
+  const std::string bad = WriteFile("pc_bad.yaml", Minimal("controller:\n  passivity: {controller: maybe}\n"));
+  EXPECT_NE(LoadError(bad).find(bad + ":6: controller.passivity.controller: expected true or false"), std::string::npos)
+      << LoadError(bad);
 }
 
 // The barrett block is checked where the other blocks are (s4c::arm, no libbarrett), by
@@ -352,6 +372,30 @@ TEST(ArmPrograms, LeaderAndFollowerSyncLinkAndTrackOverUdp) {
     for (const LinkTransition& x : s->transitions) EXPECT_LT(x.max_torque_step, 3.0) << ToString(x.from) << " -> " << ToString(x.to);
   }
   EXPECT_TRUE(fs::exists(out / "leader" / kSummaryFile));
+
+  // The passivity observer at each side: its four energies per joint in the log, its smallest
+  // W and dissipated energy in the summary. The controller is off by default: nothing is
+  // dissipated. The leader's E_in reached the follower in the packets: what the follower took
+  // last is at most what the leader had put in by its end, and not nothing.
+  for (const ArmProgram* p : {&leader, &follower}) {
+    const std::vector<std::string>& c = p->columns();
+    for (const char* name : {"E_in.J1[J]", "E_out.J4[J]", "W.J2[J]", "dissipated.J3[J]"})
+      EXPECT_NE(std::find(c.begin(), c.end(), name), c.end()) << name;
+  }
+  for (const ArmRunSummary* s : {&l, &f}) {
+    EXPECT_FALSE(s->passivity_controller);
+    ASSERT_EQ(s->min_observed.size(), 4u);
+    ASSERT_EQ(s->dissipated.size(), 4u);
+    EXPECT_EQ(s->dissipated_total, 0.0);
+    for (int j = 0; j < 4; ++j) EXPECT_LE(s->min_observed[j], 0.0);  // W starts at 0
+  }
+  const JointVector& put_in = leader.side().passivity()->energy_in();
+  const JointVector& received = follower.side().passivity()->peer_in();
+  EXPECT_GT(put_in.sum(), 0.0);
+  for (int j = 0; j < 4; ++j) EXPECT_LE(received(j), put_in(j)) << "J" << j + 1;
+  EXPECT_GT(received.sum(), 0.5 * put_in.sum());
+  const std::string json = l.Json();
+  EXPECT_NE(json.find("\"passivity\": {\"controller\": false, \"min_observed\": ["), std::string::npos) << json;
 
   // The metrics of the linked part, by the lockstep's scoring, against the lockstep trial of the
   // same scenario, magnitude, trial and seed over the same operator time.

@@ -7,7 +7,7 @@
 role: leader
 arm: ../wam/leader.yaml            # parameters default to ../ident/leader_coulomb.yaml
 controller:
-  architecture: 2c-GC              # 4c-DC still runs away at 50 ms with the controller on (docs/deploy.md)
+  architecture: 2c-GC              # 4c-DC also stays up at 50 ms with the controller on (docs/deploy.md)
   force_gain: 0.3                  # Cf, as scenarios/free_motion_cf0.3.yaml
   estimator: {kind: inverse_dynamics, acceleration_scale: 0.25}
   passivity: {controller: on}      # dissipate what the observer finds the channel generated

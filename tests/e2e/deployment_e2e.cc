@@ -12,10 +12,10 @@
 //   - an impaired link (20 % loss, 50 ms + 10 ms jitter, 5 % corruption): nothing faults, the
 //     sides hold, every corrupted packet is refused and the counters add up; a light impairment
 //     (5 % loss, 10 ms + 2 ms) stays linked and tracks as the lockstep with the same link;
-//   - 50 ms one way each way, 2c-GC, with the passivity controller on (controller/teleop/
-//     passivity.h): 20 s of free motion, linked throughout, no fault, and the energy each
-//     side's observer logs (its E_in travelling in the packets) keeps W >= 0 at every joint and
-//     cycle; with it off, the same run faults and the observer's W goes negative.
+//   - 50 ms one way each way, 2c-GC and 4c-DC, with the passivity controller on (controller/
+//     teleop/passivity.h): 20 s of free motion, linked throughout, no fault, and the energy each
+//     side's observer logs (its E_in travelling in the packets) keeps W above -0.1 J at every
+//     joint and cycle; with it off, the same 2c-GC run faults and the observer's W goes negative.
 
 #include <s4c/hw/sim_backend.h>
 #include <s4c/scenarios/config.h>
@@ -618,14 +618,12 @@ TEST(DeploymentE2e, ALightlyImpairedLinkStaysLinkedAndTracks) {
   RemoveIfPassed(p.dir);
 }
 
-// The passivity controller keeps the observed W = E_in_peer - E_out of every joint at zero or
-// above by construction: whenever this cycle's output would take W below zero it removes exactly
-// the excess (passivity.cc), and W starts at 0. So the only negative W the log may show is the
-// rounding of that subtraction, far below a joule's 1e-9 at the run's energies (tens of J at
-// most): kEnergyBound. (The true channel energy lags the observer's accounting by at most one
-// cycle's output at the torque limit, tau_max dq dt ~ 0.1 J; the observer's own W has no such
-// lag, which is what the log shows and this test bounds.)
-constexpr double kEnergyBound = 1e-9;  // [J]
+// The passivity controller cuts every output it foresees that would take the observed W =
+// E_in_peer - E_out below zero; W goes below zero only by work it did not foresee (the velocity
+// changing within a cycle, the velocity filter's lag), which the exact balance of the held
+// torques books afterwards (passivity.h). In the lockstep trials at 20 to 100 ms the channel's
+// lowest summed energy was -0.09 J (docs/delay.md): kEnergyBound, per joint, is that bound.
+constexpr double kEnergyBound = 0.1;  // [J]
 
 struct Energies {
   double min_w = std::numeric_limits<double>::infinity();
@@ -743,12 +741,11 @@ void DelayedWithPassivity(const std::string& architecture, const std::string& na
   RemoveIfPassed(p.dir);
 }
 
-// With 4c-DC the passivity controller as it stands does not keep this run up: the leader's J4
-// trips its velocity guard 1.6 s after linking with it on (0.56 s with it off), as in the
-// lockstep with the same delay (2.06 s with it on, 0.55 s off; `s4c evaluate` of
-// free_motion_cf0.3 with `link: {delay_cycles: 25}`), so there is no 4c-DC test of it here.
 TEST(DeploymentE2e, FreeMotion2cGcAt50msWithThePassivityControllerStaysLinkedAndPassive) {
   DelayedWithPassivity("2c-GC", "pc50_2cgc");
+}
+TEST(DeploymentE2e, FreeMotion4cDcAt50msWithThePassivityControllerStaysLinkedAndPassive) {
+  DelayedWithPassivity("4c-DC", "pc50_4cdc");
 }
 
 // The same run without the passivity controller: the channel generates energy (the observer's

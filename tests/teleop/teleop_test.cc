@@ -1,5 +1,6 @@
 // External-torque estimation, the link, the supervisor and the bilateral arm sides.
 
+#include <s4c/controller/teleop/passivity.h>
 #include <s4c/scenarios/bilateral.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/hold_run.h>
@@ -465,6 +466,35 @@ TEST(Bilateral, GroupImplementationAllocatesNothing) {
     testing::NoAllocScope guard;
     for (int c = 0; c < 200; ++c) system.Cycle();
     EXPECT_EQ(guard.allocations(), 0) << name;
+  }
+}
+
+// The passivity controller's branch under delay, exercised: the leader pushed, the follower 50 ms
+// behind, so the controller has output to cut.
+TEST(Bilateral, PassivityControllerUnderDelayAllocatesNothing) {
+  if (!testing::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  for (const char* name : {"2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB"}) {
+    sim::World world(Scene(false));
+    scenarios::BilateralConfig config;
+    config.controller = name;
+    config.link.delay_cycles = 25;
+    for (ArmSideConfig* side : {&config.leader, &config.follower}) {
+      side->passivity.controller = true;
+      side->link_policy.max_delay = 1.0;
+    }
+    scenarios::Bilateral system(world, config);
+    JointVector push = JointVector::Zero(4);
+    push << 2.0, 4.0, 1.0, 0.5;
+    world.arm("leader").SetExternalJointTorque(push);
+    for (int c = 0; c < 60; ++c) system.Cycle();
+    double before = 0;
+    for (int side = 0; side < 2; ++side) before += system.side(side).passivity()->dissipated().sum();
+    testing::NoAllocScope guard;
+    for (int c = 0; c < 200; ++c) system.Cycle();
+    EXPECT_EQ(guard.allocations(), 0) << name;
+    double after = 0;
+    for (int side = 0; side < 2; ++side) after += system.side(side).passivity()->dissipated().sum();
+    EXPECT_GT(after, before) << name << ": the controller did not act";
   }
 }
 

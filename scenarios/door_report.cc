@@ -118,6 +118,10 @@ json DoorStudyMetrics(const DoorStudyConfig& c, const DoorStudyResult& r) {
     jm["body_contact"] = body >= kBodyContactMinTime;
     jm["faults"] = m.faults;
     if (!m.fault_description.empty()) jm["fault_description"] = m.fault_description;
+    jm["channel"] = {{"min_energy", JsonNumber(m.channel_min_energy)},
+                     {"observed_min", {JsonNumber(m.observed_min[0]), JsonNumber(m.observed_min[1])}},
+                     {"dissipated", {JsonNumber(m.dissipated[0]), JsonNumber(m.dissipated[1])}},
+                     {"damping_fraction", {JsonNumber(m.damping_fraction[0]), JsonNumber(m.damping_fraction[1])}}};
     jm["saturation"] = SaturationJson(m.saturation[0].fraction, m.saturation[0].seconds, m.saturation[1].fraction,
                                       m.saturation[1].seconds);
     jm["trial_csv"] = "trials/" + m.controller + ".csv";

@@ -149,6 +149,7 @@ struct DoorLog {
   Log log;
   int faults = 0;
   std::string fault_description;
+  FirstFault first_fault;  ///< the same first fault, as the run loop recorded it
   std::vector<std::pair<std::string, std::string>> key_frames;  ///< (event, PNG file) written
   std::string video;                                             ///< MP4 written, if any
   std::string door;                                              ///< sim::Door::Describe()
@@ -160,7 +161,8 @@ struct DoorLog {
 /// The channels of a door log: t, q_l, q_f, tau_h_hat, tau_e_hat, tau_h_true, tau_e_true (as in
 /// a trial log), door_angle, handle_angle, latched (1 while the bolt is out), contact (normal
 /// force on the follower per body part: upper_arm, forearm, end_effector, base), hand_force,
-/// hand_position, hand_target (world frame), phase (waypoint index), hand_power (F . v).
+/// hand_position, hand_target (world frame), phase (waypoint index), hand_power (F . v), sat_l,
+/// sat_f, and the passivity observer's ein, eout, w, pcd per side (_l, _f) as a trial log's.
 /// Room for `rows` rows, spilling (Log::ReserveSpilling): its owner calls Spill between cycles.
 /// `run` names the run and `duration` is its length [s] (< 0: rows x 2 ms) for the up-front
 /// refusal of a log that would not fit (ReserveSpillingLog in scenarios/memory.h).
@@ -187,6 +189,12 @@ struct DoorMetrics {
   std::string fault_description;
   /// Torque saturation per joint over the whole run: [0] the leader, [1] the follower.
   SaturationTime saturation[2];
+  /// The channel's passivity observer, as TrialMetrics has it: the lowest energy the channel
+  /// held over the run, summed over the joints [J]; per side the lowest observed W, the energy
+  /// the passivity controller dissipated [J] and the share of cycles it damped. NaN for a
+  /// controller without an observer.
+  double channel_min_energy = NAN;
+  double observed_min[2] = {NAN, NAN}, dissipated[2] = {NAN, NAN}, damping_fraction[2] = {NAN, NAN};
   bool opened() const { return std::isfinite(time_to_open); }
 };
 

@@ -139,6 +139,7 @@ struct TrialLog {
   int faults = 0;                    ///< cycles in which a side was faulted
   /// The first fault: which side, why, at which joint and cycle, and the last records before it.
   std::string fault_description;
+  FirstFault first_fault;            ///< the same first fault, as the run loop recorded it
   void WriteCsv(const std::string& path) const { s4c::WriteCsv(log, path); }
 };
 

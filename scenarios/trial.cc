@@ -213,6 +213,7 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
   const RunLoop& loop = system.loop();
   out.faults = static_cast<int>(loop.faulted_cycles());
   out.fault_description = loop.DescribeFirstFault();
+  out.first_fault = loop.first_fault();
   if (!end_png.empty()) {
     sim::OffscreenRenderer renderer(world.model(), 640, 480);
     sim::WritePng(end_png, renderer.Render(world.data(), config.camera));

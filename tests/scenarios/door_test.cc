@@ -163,6 +163,24 @@ TEST_F(DoorRun, ForearmContactShowsUpInTheFollowersEstimate) {
   for (int j = 0; j < 4; ++j) EXPECT_LT(metrics_.estimation_body(j), 25.0) << "J" << j + 1;
 }
 
+TEST_F(DoorRun, LogsTheChannelsEnergyAndScoresItsLowest) {
+  // The passivity observer's columns, as a trial logs them; the score is their lowest sum.
+  const Log& L = log_.log;
+  const Eigen::MatrixXd in_l = L.Values("ein_l"), in_f = L.Values("ein_f"), out_l = L.Values("eout_l"),
+                        out_f = L.Values("eout_f");
+  ASSERT_TRUE(in_l.allFinite() && in_f.allFinite());
+  EXPECT_GT(in_l.bottomRows(1).sum() + in_f.bottomRows(1).sum(), 0.0);  // the arms put energy into the channel
+  const double lowest = std::min(0.0, (in_l + in_f - out_l - out_f).rowwise().sum().minCoeff());
+  EXPECT_DOUBLE_EQ(metrics_.channel_min_energy, lowest);
+  EXPECT_LE(metrics_.observed_min[0], 0.0);
+  EXPECT_DOUBLE_EQ(metrics_.dissipated[0], 0.0);  // the passivity controller is off by default
+  EXPECT_DOUBLE_EQ(metrics_.damping_fraction[1], 0.0);
+  DoorStudyResult r;
+  r.metrics = {metrics_};
+  const nlohmann::json j = DoorStudyMetrics(config_, r);
+  EXPECT_DOUBLE_EQ(j["controllers"]["4c-DC"]["channel"]["min_energy"].get<double>(), lowest);
+}
+
 std::string Mutated(const std::string& from, const std::string& to) {
   return testing::MutatedScenario("door.yaml", from, to);
 }

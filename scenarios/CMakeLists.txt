@@ -22,6 +22,7 @@ add_library(s4c_scenarios
   door_scoring.cc
   door_report.cc
   door_sweep.cc
+  delay_sweep.cc
   reproduce.cc
   group_log.cc
   replay.cc

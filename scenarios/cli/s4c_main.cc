@@ -8,6 +8,7 @@
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/hold_run.h>
 #include <s4c/scenarios/memory.h>
+#include <s4c/scenarios/delay_sweep.h>
 #include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/evaluation.h>
 #include <s4c/scenarios/format.h>
@@ -495,6 +496,35 @@ int DoorSweep(const std::string& file, const std::string& out, const DoorSweepOv
   return 0;
 }
 
+// What `s4c delay-sweep` reads as text: the lists and the passivity settings.
+struct DelaySweepArgs {
+  DelaySweepOptions options;
+  std::string delays = "0,10,20,50,100,150,200", controllers = "2c-GC,2c-DC,4c-GC,4c-DC,2c-GC-FF,2c-GC-LFB",
+              passivity = "off,on", out = "results/delay_sweep";
+};
+
+int DelaySweep(DelaySweepArgs a) {
+  DelaySweepOptions& o = a.options;
+  o.delays_ms = ParseNumbers(a.delays, "--delays", limits::kMaxSweepValues);
+  o.controllers = SplitList(a.controllers);
+  o.passivity.clear();
+  for (const std::string& word : SplitList(a.passivity)) {
+    if (word != "off" && word != "on") throw ConfigError("--passivity: expected off, on or off,on, found '" + word + "'");
+    o.passivity.push_back(word == "on");
+  }
+  // RunDelaySweep checks every option against the files before the first run.
+  Progress progress("delay-sweep");
+  const DelaySweepResult r = RunDelaySweep(o, a.out, progress.Steps());
+  progress.Finish();
+  const std::string note = WriteDelaySweepReport(a.out, r);
+  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+  int unstable[2] = {0, 0}, runs[2] = {0, 0};
+  for (const DelayRun& run : r.runs) ++runs[run.point.passivity], unstable[run.point.passivity] += !run.stable;
+  std::printf("delay sweep: %zu runs in %.1f s; unstable with the passivity controller off %d of %d, on %d of %d; wrote %s/report.md\n",
+              r.runs.size(), r.wall_seconds, unstable[0], runs[0], unstable[1], runs[1], a.out.c_str());
+  return 0;
+}
+
 int Stability(const StabilityOptions& options, const std::string& out) {
   Progress progress("stability");
   const std::string report = RunStabilityStudy(options, out, [&](double f, const std::string& l) { progress.Update(f, l); });
@@ -826,6 +856,32 @@ int main(int argc, char** argv) {
   door_sweep->add_option("--gains", door_sweep_set.gains, "force-feedback gains searched, 0..1 (default: the file's)");
   door_sweep->add_option("--controllers", door_sweep_set.controllers, "comma-separated (default: the file's sweep: list)");
   door_sweep->add_option("--duration", door_sweep_set.duration, "run length [s] (default: the file's)");
+  CLI::App* delay_sweep = app.add_subcommand(
+      "delay-sweep",
+      "the controllers under link delay, jitter and loss, passivity controller off and on: stability, channel energy, "
+      "transparency; report and figures");
+  DelaySweepArgs ds;
+  delay_sweep->add_option("--free", ds.options.free_scenario, "free-motion scenario file")->capture_default_str();
+  delay_sweep->add_option("--contact", ds.options.contact_scenario, "hard-contact scenario file")->capture_default_str();
+  delay_sweep->add_option("--delays", ds.delays,
+                          "one-way delays [ms], comma-separated, multiples of the 2 ms cycle (0: the in-process link's "
+                          "floor of one cycle, 2 ms)")->capture_default_str();
+  delay_sweep->add_option("--jitter", ds.options.jitter_ms, "extra delay [ms], uniform 0..jitter, a multiple of 2 ms")
+      ->capture_default_str();
+  delay_sweep->add_option("--loss", ds.options.loss, "probability that a message is lost, 0 <= loss < 1")->capture_default_str();
+  delay_sweep->add_option("--controllers", ds.controllers, "comma-separated architectures")->capture_default_str();
+  delay_sweep->add_option("--passivity", ds.passivity, "passivity controller: off, on, or off,on")->capture_default_str();
+  delay_sweep->add_option("--trials", ds.options.trials, "trials per point (trial 0, 1, ...)")->capture_default_str();
+  delay_sweep->add_option("--magnitude", ds.options.magnitude, "magnitude index of both scenario files")->capture_default_str();
+  delay_sweep->add_option("--duration", ds.options.duration, "trial length [s] (0: each file's)")->capture_default_str();
+  delay_sweep->add_flag("--door", ds.options.door, "also the door study at 0, 20 and 50 ms, passivity controller off and on");
+  delay_sweep->add_option("--door-scenario", ds.options.door_scenario, "door scenario file")->capture_default_str();
+  delay_sweep->add_option("--door-duration", ds.options.door_duration, "door run length [s] (0: the file's)")->capture_default_str();
+  delay_sweep->add_flag("--logs", ds.options.logs, "also write every trial's log (CSV) under <out>/trials/");
+  delay_sweep->add_option("--out", ds.out, "results folder")->capture_default_str();
+  delay_sweep->footer(
+      "Every run raises both sides' link_policy.max_delay to 1 s, so that the sides run the law at any delay instead "
+      "of holding. Writes metrics.json, delay_sweep.csv, report.md and delay_sweep_<experiment>.png (docs/delay.md).");
   CLI::App* stability = app.add_subcommand(
       "stability", "linear model of the bilateral loop: poles, Cf boundary, mechanism, checked against the sim; tracking-error spectra");
   StabilityOptions stab;
@@ -889,6 +945,7 @@ int main(int argc, char** argv) {
       stab.spectra = !stab_no_spectra;
       return Stability(stab, stab_out);
     }
+    if (delay_sweep->parsed()) return DelaySweep(ds);
     if (sweep->parsed()) return Sweep(sweep_file, sweep_param, sweep_values, sweep_controller, sweep_magnitude, sweep_out);
     if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_set, "", eval_group_logs);
     if (replay->parsed()) return Replay(ro, replay_out);

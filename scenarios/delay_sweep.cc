@@ -26,10 +26,12 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Cycles of `ms` at `period` [s]; -1 if `ms` is not a whole number of cycles.
+// Cycles of `ms` at `period` [s]; -1 if `ms` is not a whole number of cycles, or more than any
+// link holds (so that a typo such as 1e12 converts to no int out of range).
 int Cycles(double ms, double period) {
   const double cycles = ms / (1000.0 * period);
   const double whole = std::round(cycles);
+  if (!(whole >= 0 && whole < 1e6)) return -1;
   return std::abs(cycles - whole) <= 1e-9 * std::max(1.0, whole) ? static_cast<int>(whole) : -1;
 }
 
@@ -103,7 +105,9 @@ void ApplyDelayPoint(const DelayPoint& p, double period, BilateralConfig* b) {
   }
 }
 
-std::vector<ExperimentConfig> PrepareDelaySweep(const DelaySweepOptions& o, DoorStudyConfig* door) {
+std::vector<ExperimentConfig> PrepareDelaySweep(const DelaySweepOptions& o, DoorStudyConfig* door_out) {
+  DoorStudyConfig unused;
+  DoorStudyConfig* door = door_out ? door_out : &unused;
   auto count = [](size_t n, const char* flag, const char* what) {
     if (n == 0) throw ConfigError(std::string(flag) + ": expected at least one " + what + ", found none");
     if (n > static_cast<size_t>(limits::kMaxSweepValues))
@@ -178,17 +182,21 @@ std::vector<ExperimentConfig> PrepareDelaySweep(const DelaySweepOptions& o, Door
       throw ConfigError("--delays: expected each delay once, found " + Ms(o.delays_ms[i]) + " twice");
   for (const auto& [file, period] : periods) {
     const std::string cycle = FormatNumber(1000 * period) + " ms control cycle of " + file;
-    if (!(o.jitter_ms >= 0) || Cycles(o.jitter_ms, period) < 0)
+    const std::string queue = std::to_string(InProcessChannel::kCapacity) + " cycles (" +
+                              FormatNumber(1000 * period * InProcessChannel::kCapacity) + " ms)";
+    if (!(o.jitter_ms >= 0) || (o.jitter_ms / (1000 * period) < InProcessChannel::kCapacity && Cycles(o.jitter_ms, period) < 0))
       throw ConfigError("--jitter: expected a non-negative multiple of the " + cycle + ", found " + FormatNumber(o.jitter_ms));
+    if (!(o.jitter_ms / (1000 * period) < InProcessChannel::kCapacity))
+      throw ConfigError("--jitter: expected less than the in-process link's queue of " + queue + ", found " +
+                        FormatNumber(o.jitter_ms) + " ms");
     for (const double d : all) {
-      if (!(d >= 0) || Cycles(d, period) < 0)
-        throw ConfigError("--delays: expected non-negative multiples of the " + cycle + ", found " + FormatNumber(d));
-      const int in_flight = Cycles(d, period) + Cycles(o.jitter_ms, period);
-      if (in_flight >= InProcessChannel::kCapacity)
-        throw ConfigError("--delays: " + Ms(d) + " with " + Ms(o.jitter_ms) + " of jitter is " + std::to_string(in_flight) +
-                          " cycles in flight; the in-process link holds fewer than " +
-                          std::to_string(InProcessChannel::kCapacity) + " (" +
-                          FormatNumber(1000 * period * InProcessChannel::kCapacity) + " ms)");
+      const std::string multiples = "--delays: expected non-negative multiples of the " + cycle + ", found " + FormatNumber(d);
+      if (!(d >= 0)) throw ConfigError(multiples);
+      const double in_flight = (d + o.jitter_ms) / (1000 * period);
+      if (in_flight < InProcessChannel::kCapacity && Cycles(d, period) < 0) throw ConfigError(multiples);
+      if (!(in_flight < InProcessChannel::kCapacity))
+        throw ConfigError("--delays: " + Ms(d) + " with " + Ms(o.jitter_ms) + " of jitter is " + FormatNumber(in_flight) +
+                          " cycles in flight; the in-process link holds fewer than " + queue);
     }
   }
   const size_t runs = experiments.size() * o.controllers.size() * o.passivity.size() *
@@ -207,6 +215,8 @@ DelaySweepResult RunDelaySweep(const DelaySweepOptions& o, const std::string& ou
   r.options = o;
   r.experiments = PrepareDelaySweep(o, &r.door);
   std::sort(r.options.delays_ms.begin(), r.options.delays_ms.end());
+  // An output folder that cannot be made is refused before the runs, not after them.
+  if (!out.empty()) fs::create_directories(out);
   const auto start = std::chrono::steady_clock::now();
   const int total = static_cast<int>(r.experiments.size() * o.controllers.size() * o.passivity.size() *
                                          r.options.delays_ms.size() * static_cast<size_t>(o.trials) +

@@ -90,9 +90,10 @@ struct DelaySweepResult {
 /// anything runs: each delay and the jitter a non-negative multiple of the control period,
 /// within the link's queue; loss in [0, 1); each axis at most limits::kMaxSweepValues values
 /// and the grid at most limits::kMaxSweepGridPoints runs; known controllers; the magnitude of
-/// both files; trials and duration in range. Returns the experiments as they will run. Throws
-/// ConfigError naming the option, what it expects and what it found.
-std::vector<ExperimentConfig> PrepareDelaySweep(const DelaySweepOptions& options, DoorStudyConfig* door);
+/// both files; trials and duration in range. Returns the experiments as they will run, and the
+/// door study into `door` (may be null) when options.door. Throws ConfigError naming the option,
+/// what it expects and what it found.
+std::vector<ExperimentConfig> PrepareDelaySweep(const DelaySweepOptions& options, DoorStudyConfig* door = nullptr);
 
 /// Runs the grid: experiment, controller, passivity off/on, delay, trial (then the door study).
 /// Writes the trial logs under `out`/trials/ if options.logs. `progress(done, total, label)`

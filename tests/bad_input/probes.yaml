@@ -422,6 +422,14 @@ groups:
       - {name: door an unknown camera, args: [door, --camera, "nowhere", --controllers, 2c-GC, --out, "{out}"], expect: ["nowhere"]}
       - {name: door-sweep a gain above 1, args: [door-sweep, --gains, "1.5", --out, "{out}"], expect: ["1.5"]}
       - {name: door-sweep a negative stiffness, args: [door-sweep, --stiffness, "-5", --out, "{out}"], expect: ["-5"]}
+      - {name: "delay-sweep --delays {v}", args: [delay-sweep, --delays, "{v}", --out, "{out}"], values: ["3", "-2", "nan", "abc", "1e12", "600"],
+         expect: ["--delays"]}
+      - {name: "delay-sweep --jitter {v}", args: [delay-sweep, --jitter, "{v}", --out, "{out}"], values: ["1", "-2", "1e12"], expect: ["--jitter"]}
+      - {name: "delay-sweep --loss {v}", args: [delay-sweep, --loss, "{v}", --out, "{out}"], values: ["1", "-0.1", "nan"], expect: ["--loss"]}
+      - {name: delay-sweep --passivity misspelled, args: [delay-sweep, --passivity, "of", --out, "{out}"], expect: ["--passivity", "'of'"]}
+      - {name: delay-sweep an unknown controller, args: [delay-sweep, --controllers, "9c-ZZ", --out, "{out}"], expect: ["9c-ZZ"]}
+      - {name: delay-sweep --magnitude 7, args: [delay-sweep, --magnitude, "7", --out, "{out}"], expect: ["--magnitude", "7"]}
+      - {name: delay-sweep --trials 0, args: [delay-sweep, --trials, "0", --out, "{out}"], expect: ["--trials", "0"]}
       - {name: reproduce --only misspelled, args: [reproduce, --only, "evalute", --out, "{out}"], expect: ["evalute"]}
       - {name: replay a folder that does not exist, args: [replay, "{out}/nothing"], expect: ["nothing"]}
       - {name: replay --contact-threshold NaN, args: [replay, "{out}/nothing", --contact-threshold, nan], expect: ["--contact-threshold"]}
@@ -448,4 +456,6 @@ groups:
       - {name: identify params into a file, args: [identify, --duration, "6", --validation, "1", --validation-duration, "5", --no-feasible, --max-seconds, "1", --out, "{out}", --params-dir, "{outfile}"],
          expect: ["{outfile}"], timeout: 60}
       - {name: sweep into a folder that is a file, args: [sweep, --values, "0.5", --out, "{outfile}"], expect: ["{outfile}"]}
+      - {name: delay-sweep into a folder that is a file, args: [delay-sweep, --controllers, 2c-GC, --delays, "0", --passivity, "off", --duration, "4", --out, "{outfile}"],
+         expect: ["{outfile}"]}
       - {name: run into a new nested folder, args: [run, --duration, "0.05", --out, "{out}/a/b/c"], accept: true, why: missing parents are created}

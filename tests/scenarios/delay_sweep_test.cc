@@ -148,7 +148,11 @@ TEST(DelaySweep, RefusesBadOptions) {
   o = Files(), o.delays_ms = {20, 20};
   EXPECT_THAT(Refusal(o), HasSubstr("--delays: expected each delay once, found 20 ms twice"));
   o = Files(), o.delays_ms = {600};
-  EXPECT_THAT(Refusal(o), HasSubstr("300 cycles in flight; the in-process link holds fewer than 256 (512 ms)"));
+  EXPECT_THAT(Refusal(o), HasSubstr("300 cycles in flight; the in-process link holds fewer than 256 cycles (512 ms)"));
+  o = Files(), o.delays_ms = {1e12};  // a typo: refused as too long, not converted out of range
+  EXPECT_THAT(Refusal(o), HasSubstr("cycles in flight; the in-process link holds fewer than 256"));
+  o = Files(), o.jitter_ms = 1e12;
+  EXPECT_THAT(Refusal(o), HasSubstr("--jitter: expected less than the in-process link's queue of 256 cycles (512 ms), found 1e+12 ms"));
   o = Files(), o.delays_ms = {500}, o.jitter_ms = 20;
   EXPECT_THAT(Refusal(o), HasSubstr("260 cycles in flight"));
   o = Files(), o.delays_ms = {};

@@ -232,6 +232,59 @@ TEST(PassivityControllerAtNoDelay, CostsLittleWhereTheLawWasPassive) {
     }
 }
 
+// With the PC off (the default) the sides only observe: the trajectory is that of the code before
+// the observer existed, to the last bit. The sums below of |tau_h_hat| and |tau_e_hat| over every
+// cycle and joint of trial 0, magnitude 1 (the logged torques: the estimates depend on every
+// position, velocity and command of the run) were computed by this same computation on a build
+// of commit 6ab936e, the last before the observer, with the same settings (the in-process delay;
+// link_policy.max_delay 1.0, which the code then had too), and are the same on this build in all
+// 17 digits, the runaways at 20 ms included. Bit for bit holds for one compiler and set of flags
+// (the project's Release build with GCC); another may round differently and need them measured
+// again (build 6ab936e, run the same trials, print the sums with %.17g).
+struct Before {
+  const char* file;
+  const char* controller;
+  int delay_cycles, faults;
+  double tau_h_hat, tau_e_hat;  // sum over the log of |.| [N m]
+};
+const Before kBefore[] = {
+    {kFreeMotion, "2c-GC", 0, 0, 51574.325308145853, 29902.20036570185},
+    {kFreeMotion, "2c-GC", 10, 3380, 92548.293993732004, 17120.607461353538},
+    {kFreeMotion, "2c-DC", 0, 0, 49721.663702159254, 35364.076861350448},
+    {kFreeMotion, "2c-DC", 10, 3610, 60303.293878770441, 16670.080421411243},
+    {kFreeMotion, "4c-GC", 0, 0, 50806.234636077541, 31607.164682887837},
+    {kFreeMotion, "4c-GC", 10, 3866, 93129.723809331932, 23672.379356753412},
+    {kFreeMotion, "4c-DC", 0, 1341, 53133.659370886533, 104640.01018990701},
+    {kFreeMotion, "4c-DC", 10, 3870, 98247.548559894218, 22964.151113556065},
+    {kFreeMotion, "2c-GC-FF", 0, 0, 47670.618869573838, 42146.401777991727},
+    {kFreeMotion, "2c-GC-FF", 10, 3294, 111438.0185954375, 25335.249791832892},
+    {kFreeMotion, "2c-GC-LFB", 0, 0, 50137.536780162103, 33146.121538359759},
+    {kFreeMotion, "2c-GC-LFB", 10, 3852, 80364.964613878401, 16926.577451506386},
+    {kHardContact, "2c-GC", 0, 0, 11109.589052968558, 11049.467740622993},
+    {kHardContact, "2c-GC", 10, 0, 12143.983510921771, 11557.394297388229},
+    {kHardContact, "2c-DC", 0, 0, 11163.729564587433, 11144.362312057987},
+    {kHardContact, "2c-DC", 10, 0, 12342.046310482712, 11870.517233043036},
+    {kHardContact, "4c-GC", 0, 0, 13504.787803627205, 13465.454553695345},
+    {kHardContact, "4c-GC", 10, 1738, 105800.77716665293, 67048.467195987469},
+    {kHardContact, "4c-DC", 0, 0, 12939.429891526184, 12943.19802185872},
+    {kHardContact, "4c-DC", 10, 1511, 19637.907887191977, 63967.411994699905},
+    {kHardContact, "2c-GC-FF", 0, 0, 11007.888220400775, 19169.349635277129},
+    {kHardContact, "2c-GC-FF", 10, 0, 13170.097679554274, 22381.833752844286},
+    {kHardContact, "2c-GC-LFB", 0, 0, 12161.44581899375, 12134.576156846286},
+    {kHardContact, "2c-GC-LFB", 10, 0, 13241.043778280145, 12932.308848444727},
+};
+
+TEST(PassivityControllerOff, ObservingLeavesTheTrajectoryOfTheCodeBeforeTheObserver) {
+  for (const Before& b : kBefore) {
+    SCOPED_TRACE(std::string(b.file) + " " + b.controller + " " + std::to_string(2 * b.delay_cycles) + " ms");
+    const ExperimentConfig e = Delayed(b.file, b.delay_cycles, false);
+    const TrialLog log = RunTrial(e, b.controller, 1, 0);
+    EXPECT_EQ(log.faults, b.faults);
+    EXPECT_NEAR(log.log.Values("tau_h_hat").cwiseAbs().sum(), b.tau_h_hat, 1e-12 * b.tau_h_hat);
+    EXPECT_NEAR(log.log.Values("tau_e_hat").cwiseAbs().sum(), b.tau_e_hat, 1e-12 * b.tau_e_hat);
+  }
+}
+
 // A scenario file's `controller:` block carries the PC to both sides, `leader:` inside it to one;
 // a typo in the block is refused, naming the file and the key.
 TEST(PassivityConfig, AScenarioFileTurnsTheControllerOnAndATypoIsRefused) {

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -35,22 +36,30 @@ const char* const kFreeMotion = "free_motion_cf0.3.yaml";
 const char* const kHardContact = "hard_contact.yaml";
 const std::vector<std::string> kControllers{"2c-GC", "2c-DC", "4c-GC", "4c-DC", "2c-GC-FF", "2c-GC-LFB"};
 
-// How far below zero the observer's energies may go with the PC on [J]. W goes below zero only
-// by work the controller could not foresee: it predicts a cycle's work as tau_c dq dt from the
-// measured velocity, while the arm does tau_c (q(k+1) - q(k)); the velocity changes within the
-// cycle and the measured one lags it, so the error of one cycle is about |tau_c| |ddq| dt^2. In
-// these trials |tau_c| reaches 30 N m (the largest estimated operator torque of a PC-on run,
-// which the channel torque balances) and |ddq| 210 rad/s^2 (the largest velocity step / dt), so
-// one cycle mispredicts 30 x 210 x (2 ms)^2 = 25 mJ at worst. While W is below zero every output
-// the controller foresees is cut, so only unforeseen cycles (the few after a velocity reversal,
-// which the measured velocity still reads with the old sign) deepen the deficit: the bound
-// allows eight of the worst. Measured (trial 0, both magnitudes, 0-100 ms): W -0.13 J at worst
-// (the leader, hard contact, 2c-GC-LFB, 100 ms), the channel's sum -0.09 J (free motion,
-// 2c-GC-LFB, 100 ms). With the PC off the same trials reach -1 to -8 J before they fault.
+// How far below zero the observer's energies may go with the PC on, over a trial of the shipped
+// length (8 s free motion, 6 s hard contact) [J]. W goes below zero only by work the controller
+// could not foresee: it predicts a cycle's work as tau_c dq dt from the measured velocity, while
+// the arm does tau_c (q(k+1) - q(k)); the velocity changes within the cycle and the measured one
+// lags it, so one cycle mispredicts about |tau_c| |ddq| dt^2. In these trials |tau_c| reaches
+// 30 N m (the largest estimated operator torque of a PC-on run, which the channel torque
+// balances) and |ddq| 210 rad/s^2 (the largest velocity step / dt), so one cycle mispredicts
+// 30 x 210 x (2 ms)^2 = 25 mJ at worst. While W is below zero every output the controller
+// foresees is cut, so only unforeseen cycles (after a velocity reversal, which the measured
+// velocity still reads with the old sign) deepen the deficit; the bound allows eight of the
+// worst. Only the peer's new input raises W again, so where the peer gives little (the follower
+// in slow motion or pressing on the scale) the deficit accumulates over the trial: the bound is
+// per trial length. Measured (trial 0, both magnitudes, 0-100 ms): W -0.13 J at worst (the
+// leader's J2, hard contact 1 kg, 2c-GC-LFB, 100 ms), the channel's sum -0.09 J (free motion,
+// 2c-GC-LFB, 100 ms, magnitude 0). Longer trials go further: in static contact the PC keeps
+// the leader's J2 in an oscillation of about one encoder count at about 50 Hz, and its W falls
+// by about 0.03 J/s once the weight is on, at no delay and at 50 ms alike (-0.86 J after 30 s,
+// 4c-DC; the true two-port energy stays positive); in slow free motion (magnitude 0) by up to
+// 0.01 J/s (-0.34 J after 40 s, 2c-GC-LFB, 100 ms). With the PC off the delayed trials reach
+// -1 to -8 J within a second or two and fault.
 constexpr double kObservedBound = 0.2;
 // The channel's sum E_in_l + E_in_f - E_out_l - E_out_f is at least W_l + W_f (a side's
-// received E_in_peer is never more than the peer's own), and the two sides' deficits do not
-// coincide: one side's bound holds for the sum too.
+// received E_in_peer is never more than the peer's own); the deficits are the leader's (the
+// follower's W stays above -0.03 J in these trials), so one side's bound holds for the sum.
 constexpr double kChannelBound = 0.2;
 
 ExperimentConfig Delayed(const char* file, int delay_cycles, bool pc) {
@@ -109,6 +118,7 @@ struct Case {
   const char* file;
   int delay_cycles;
 };
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file << ", " << 2 * c.delay_cycles << " ms"; }
 std::string Name(const ::testing::TestParamInfo<Case>& info) {
   return std::string(info.param.file == kFreeMotion ? "FreeMotion" : "HardContact") + "_" +
          std::to_string(2 * info.param.delay_cycles) + "ms";
@@ -173,6 +183,10 @@ const Expected kRunaways[] = {
     {kHardContact, 50, 1, {"2c-GC-LFB"}, 5.0},
 };
 
+void PrintTo(const Expected& x, std::ostream* os) {
+  *os << x.file << ", " << 2 * x.delay_cycles << " ms, magnitude " << x.magnitude;
+}
+
 class PassivityControllerOff : public ::testing::TestWithParam<Expected> {};
 
 TEST_P(PassivityControllerOff, TheDelayedTrialsRunAwayAsMeasured) {
@@ -214,9 +228,11 @@ INSTANTIATE_TEST_SUITE_P(Delay, PassivityControllerOff, ::testing::ValuesIn(kRun
 // themselves (its summed energy never below zero with the PC off). The PC is not inert there:
 // a window's input counts only once booked (PassivityObserver::kWindowCycles), so a side's
 // budget trails the energy already given to it and the controller damps in 16-39 % of the
-// leader's cycles. It costs little: measured (trial 0), it dissipates 0.5-5 % of the energy
+// leader's cycles. It costs little: measured (trial 0), it dissipates 0.5-5.3 % of the energy
 // through the channel and changes the tracking NRMSE by at most 11 % of itself (2c-GC-LFB,
-// magnitude 1: 1.08 -> 1.20 %).
+// magnitude 1: 1.08 -> 1.20 %). In hard contact it is not cheap and not tested as such: with the
+// 1 kg weight the PC's oscillation of the leader's J2 (kObservedBound) lowers Z11 at J2 from 1004
+// to 584 N m/rad (2c-GC) and from 1997 to 1023 (4c-GC) at no delay.
 TEST(PassivityControllerAtNoDelay, CostsLittleWhereTheLawWasPassive) {
   const ExperimentConfig off = Delayed(kFreeMotion, 0, false), on = Delayed(kFreeMotion, 0, true);
   for (const std::string c : {"2c-GC", "4c-GC", "2c-GC-LFB"})
@@ -230,6 +246,22 @@ TEST(PassivityControllerAtNoDelay, CostsLittleWhereTheLawWasPassive) {
       EXPECT_LT(b.m.dissipated[0] + b.m.dissipated[1], 0.08 * Throughput(b.log));
       EXPECT_NEAR(b.m.tracking_nrmse.mean(), a.m.tracking_nrmse.mean(), 0.15 * a.m.tracking_nrmse.mean());
     }
+}
+
+// Where the observer never finds a deficit it can foresee, the PC does nothing at all: with the
+// 0.5 kg weight at no delay, 2c-GC and 2c-DC never damp, and the trial is the PC-off trial to
+// the last bit.
+TEST(PassivityControllerAtNoDelay, IsInertWhereItNeverFindsADeficit) {
+  const ExperimentConfig off = Delayed(kHardContact, 0, false), on = Delayed(kHardContact, 0, true);
+  for (const std::string c : {"2c-GC", "2c-DC"}) {
+    SCOPED_TRACE(c);
+    const Trial a = RunOne(off, c, 0), b = RunOne(on, c, 0);
+    EXPECT_EQ(a.m.channel_min_energy, 0.0);
+    EXPECT_EQ(b.m.dissipated[0] + b.m.dissipated[1], 0.0);
+    EXPECT_EQ(b.m.damping_fraction[0] + b.m.damping_fraction[1], 0.0);
+    for (const char* name : {"q_l", "q_f", "tau_h_hat", "tau_e_hat"})
+      EXPECT_TRUE(a.log.log.Values(name) == b.log.log.Values(name)) << name;
+  }
 }
 
 // With the PC off (the default) the sides only observe: the trajectory is that of the code before

@@ -349,6 +349,17 @@ scenarios::TrialLog ArmLogsToTrial(const scenarios::ExperimentConfig& config, co
   if (rows.empty()) throw ConfigError(L.path + ": the operator never started (the side never linked?)");
   std::optional<Csv> F;
   if (!follower_dir.empty()) F = ReadCsv(follower_dir + "/" + kSideLogFile);
+  if (F) {
+    // The leader's last messages may never have reached the follower before it stopped (the
+    // programs stop on their own clocks, the follower a one-way delay behind): those rows have
+    // no follower row to pair with and are left out of the score.
+    const int f_peer_t = F->Column("peer_t"), l_t = L.Column("t");
+    double heard = -std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < F->rows.size(); ++f)
+      if (std::isfinite(F->At(f, f_peer_t))) heard = std::max(heard, F->At(f, f_peer_t));
+    while (!rows.empty() && L.At(rows.back(), l_t) > heard + 1e-9) rows.pop_back();
+    if (rows.empty()) throw ConfigError(F->path + ": the follower heard none of the leader's operated cycles");
+  }
   scenarios::TrialLog out;
   out.log = scenarios::MakeTrialLog(n, rows.size());
   Log& log = out.log;

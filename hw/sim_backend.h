@@ -25,7 +25,8 @@ std::unique_ptr<ArmProgramBackend> MakeSimBackend(const ArmProgramContext& conte
 /// A trial log (scenarios::MakeTrialLog's channels) from per-arm logs: the leader's rows from
 /// the operator's start for the scenario's duration; each matched to the follower's first row
 /// that had received the leader's message of that time (without a follower log: the follower
-/// as the leader received it, and no follower truth). Throws ConfigError naming the file.
+/// as the leader received it, and no follower truth). The leader's last rows whose messages the
+/// follower never received before it stopped are left out. Throws ConfigError naming the file.
 scenarios::TrialLog ArmLogsToTrial(const scenarios::ExperimentConfig& config, const std::string& leader_dir,
                                    const std::string& follower_dir = "");
 

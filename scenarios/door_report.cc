@@ -144,7 +144,7 @@ std::string DoorOutcomeMarkdown(const json& j) {
   std::ostringstream md;
   md << "| controller | unlatched at [s] | open (" << Num(JsonDouble(j, "open_angle"))
      << " rad) at [s] | max angle [rad] | peak contact force [N] | peak hand force [N] | operator work [J] | contact: "
-        "end effector / forearm / upper arm [s] | faults |\n|---|---|---|---|---|---|---|---|---|\n";
+        "end effector / forearm / upper arm [s] | channel energy, lowest [J] | faults |\n|---|---|---|---|---|---|---|---|---|---|\n";
   bool all_open = true;
   for (const auto& c : controllers) {
     const json& m = j["controllers"][c];
@@ -155,10 +155,12 @@ std::string DoorOutcomeMarkdown(const json& j) {
        << (opened ? Num(JsonDouble(m, "time_to_open")) : "**never**") << " | " << Num(JsonDouble(m, "max_door_angle"))
        << " | " << Num(JsonDouble(m, "peak_contact_force")) << " | " << Num(JsonDouble(m, "peak_hand_force")) << " | "
        << Num(JsonDouble(m, "operator_work")) << " | " << Num(JsonDouble(ct, "end_effector")) << " / "
-       << Num(JsonDouble(ct, "forearm")) << " / " << Num(JsonDouble(ct, "upper_arm")) << " | " << m.value("faults", 0) << " |\n";
+       << Num(JsonDouble(ct, "forearm")) << " / " << Num(JsonDouble(ct, "upper_arm")) << " | "
+       << Num(JsonDouble(m.value("channel", json::object()), "min_energy"), 4) << " | " << m.value("faults", 0) << " |\n";
   }
   md << "\n" << (all_open ? "The door opens under every controller." : "**The door does not open under every controller.**")
-     << "\n\n";
+     << " Channel energy: the lowest energy the bilateral channel had absorbed over the run, from the passivity "
+        "observer at both ports (docs/delay.md); below zero the channel generated energy.\n\n";
   std::string saturated;
   for (const auto& c : controllers) {
     const std::string joints = SaturatedJoints(j["controllers"][c].value("saturation", json::object()), kSaturationReportFraction);

@@ -179,10 +179,16 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
       base_ += gravity_;
     }
     // The own gravity compensation: the hold's torque the ramp blends from, and the local part
-    // of the command the passivity observer leaves out of the channel.
-    if (s == Status::kOk && coupled)
-      s = arm_gravity ? GravityTorque(model_, ws_, own.q, &own_gravity_)
-                      : InverseDynamics(model_, params_, ws_, own.q, zero_, zero_, &own_gravity_);
+    // of the command the passivity observer leaves out of the channel. Without the dynamics
+    // term base_ is exactly it, and with libbarrett-style gravity gravity_ already holds it.
+    if (s == Status::kOk && coupled) {
+      if (!dc)
+        own_gravity_ = base_;
+      else if (arm_gravity)
+        own_gravity_ = gravity_;
+      else
+        s = InverseDynamics(model_, params_, ws_, own.q, zero_, zero_, &own_gravity_);
+    }
     if (s == Status::kOk && coupled && c < 1) base_ = own_gravity_ + c * (base_ - own_gravity_);  // ramping
     if (!coupled)
       target_ = life_.target();
@@ -210,7 +216,7 @@ Status ArmSide::Update(const ArmState& own, const Message* other, JointVector* t
     }
   }
   if (status == Status::kFault) tau->setZero(n);
-  if (coupled) passivity_.Applied(*tau, own_gravity_);
+  passivity_.Applied(*tau, own_gravity_);  // charged only if this cycle was coupled
   last_tau_ = *tau;
 
   out->sequence = ++sequence_;

@@ -75,40 +75,13 @@ DoorMetrics ScoreDoor(const DoorStudyConfig& config, const DoorLog& log) {
       if (std::isnan(m.time_to_open) && door_angle(K) >= config.open_angle) m.time_to_open = t(K);
     }
   }
-  // The channel's energy, chunk by chunk as the rest: the lowest sum over the joints of
-  // E_in_l + E_in_f - E_out_l - E_out_f, the lowest W per side, what the controller dissipated.
-  if (n > 0 && L.Find("ein_l") >= 0) {
-    const char* const names[2][4] = {{"ein_l", "eout_l", "w_l", "pcd_l"}, {"ein_f", "eout_f", "w_f", "pcd_f"}};
-    double lowest = 0, observed[2] = {0, 0}, previous[2] = {0, 0};
-    Eigen::Index damped[2] = {0, 0};
-    bool finite = true;
-    for (size_t begin = 0; begin < n && finite; begin += Log::kDefaultChunkRows) {
-      const auto rows = [&](const char* name) { return L.Values(L.Index(name), begin, Log::kDefaultChunkRows); };
-      Eigen::MatrixXd in[2], out[2], w[2], pcd[2];
-      for (int side = 0; side < 2; ++side) {
-        in[side] = rows(names[side][0]), out[side] = rows(names[side][1]);
-        w[side] = rows(names[side][2]), pcd[side] = rows(names[side][3]);
-      }
-      if (!in[0].allFinite() || !in[1].allFinite()) finite = false;  // a controller without an observer
-      if (!finite) break;
-      lowest = std::min(lowest, (in[0] + in[1] - out[0] - out[1]).rowwise().sum().minCoeff());
-      for (int side = 0; side < 2; ++side) {
-        observed[side] = std::min(observed[side], w[side].minCoeff());
-        const Eigen::VectorXd total = pcd[side].rowwise().sum();
-        for (Eigen::Index k = 0; k < total.size(); ++k) {
-          damped[side] += total(k) > previous[side];
-          previous[side] = total(k);
-        }
-      }
-    }
-    if (finite) {
-      m.channel_min_energy = lowest;
-      for (int side = 0; side < 2; ++side) {
-        m.observed_min[side] = observed[side];
-        m.dissipated[side] = previous[side];
-        m.damping_fraction[side] = static_cast<double>(damped[side]) / static_cast<double>(n);
-      }
-    }
+  // The channel's energy, chunk by chunk as the rest.
+  const ChannelEnergy channel = ScoreChannelEnergy(L);
+  m.channel_min_energy = channel.min_energy;
+  for (int side = 0; side < 2; ++side) {
+    m.observed_min[side] = channel.observed_min[side];
+    m.dissipated[side] = channel.dissipated[side];
+    m.damping_fraction[side] = channel.damping_fraction[side];
   }
   for (int a = 0; a < 2; ++a) {
     m.saturation[a].seconds = dt * sat_cycles.row(a).transpose();

@@ -4,7 +4,6 @@
 #include <s4c/scenarios/hand_plan.h>
 
 #include <s4c/controller/model/dynamics.h>
-#include <s4c/controller/teleop/passivity.h>
 #include <s4c/scenarios/config.h>
 #include <s4c/scenarios/format.h>
 #include <s4c/scenarios/memory.h>
@@ -179,15 +178,7 @@ Log MakeDoorLog(std::size_t rows, const std::string& run, double duration) {
   log.AddScalar("hand_power", "W", "power of the operator on the hand, F . v + M . w");
   log.AddJoints("sat_l", "1", 4, "1 where the leader's supervisor clamped the joint's torque at its limit this cycle");
   log.AddJoints("sat_f", "1", 4, "1 where the follower's supervisor clamped the joint's torque at its limit this cycle");
-  // The channel's passivity observer at each side (controller/teleop/passivity.h), as a trial logs it.
-  for (const char* side : {"l", "f"}) {
-    const std::string who = side[0] == 'l' ? "leader" : "follower";
-    log.AddJoints(std::string("ein_") + side, "J", 4, "energy the " + who + " has put into the channel (E_in)");
-    log.AddJoints(std::string("eout_") + side, "J", 4, "energy the channel has given out at the " + who + " (E_out)");
-    log.AddJoints(std::string("w_") + side, "J", 4,
-                  "the " + who + "'s observed channel energy W = E_in of the other side as received - E_out");
-    log.AddJoints(std::string("pcd_") + side, "J", 4, "energy the passivity controller has dissipated at the " + who);
-  }
+  AddPassivityChannels(&log, 4);  // as a trial logs them
   ReserveSpillingLog(&log, rows, run, duration < 0 ? 0.002 * static_cast<double>(rows) : duration);
   return log;
 }
@@ -209,15 +200,14 @@ class DoorHooks final : public LoopHooks {
         hand_(hand),
         log_(log),
         leader_(world.arm("leader")),
-        follower_(world.arm("follower")) {
+        follower_(world.arm("follower")),
+        passivity_(log.log) {
     for (const auto& b : follower_.body_names()) parts_.push_back(PartOf(b));
     const Log& L = log.log;
     for (const char* name : {"t", "q_l", "q_f", "tau_h_hat", "tau_e_hat", "tau_h_true", "tau_e_true", "door_angle",
                              "handle_angle", "latched", "contact", "hand_force", "hand_position", "hand_target", "phase",
                              "hand_power", "hand_torque", "sat_l", "sat_f"})
       ch_.push_back(L.Index(name));
-    for (const char* name : {"ein_l", "eout_l", "w_l", "pcd_l", "ein_f", "eout_f", "w_f", "pcd_f"})
-      passivity_.push_back(L.Index(name));
   }
 
   /// Renders key frames and the video into `dir` (empty: none).
@@ -266,15 +256,7 @@ class DoorHooks final : public LoopHooks {
     L.Set(ch_[17], flags_);
     SaturationFlags(system_.follower().saturated_joints(), system_.follower().dof(), &flags_);
     L.Set(ch_[18], flags_);
-    for (int side = 0; side < 2; ++side) {
-      const PassivityObserver* o = system_.side(side).passivity();
-      const int* at = &passivity_[4 * static_cast<std::size_t>(side)];
-      if (!o) continue;  // a controller without an observer: its columns stay unset (NaN)
-      L.Set(at[0], o->energy_in());
-      L.Set(at[1], o->energy_out());
-      L.Set(at[2], o->observed());
-      L.Set(at[3], o->dissipated());
-    }
+    passivity_.Record(system_, &L);
     if (!renderer_ || error_) return;
     try {
       if (!approached_ && t_ >= plan_.ArrivalTime(0)) approached_ = true, KeyFrame("approach");
@@ -323,7 +305,8 @@ class DoorHooks final : public LoopHooks {
   sim::SimArm& leader_;
   sim::SimArm& follower_;
   std::vector<BodyPart> parts_;
-  std::vector<int> ch_, passivity_;
+  std::vector<int> ch_;
+  PassivityRecorder passivity_;
   JointVector flags_;
   double t_ = 0;
   sim::HandTarget target_;

@@ -151,6 +151,33 @@ struct TrialLog {
 /// refusal of a log that would not fit (ReserveLog in scenarios/memory.h).
 Log MakeTrialLog(int dof, std::size_t rows, const std::string& run = "a trial", double duration = -1);
 
+/// The channels of both sides' passivity observers (controller/teleop/passivity.h), as trial and
+/// door logs carry them: ein_l, eout_l, w_l, pcd_l and the same for _f, `joints` wide [J].
+void AddPassivityChannels(Log* log, int joints);
+
+/// Writes both sides' observers into the current row of a log with AddPassivityChannels'
+/// channels; a controller without an observer leaves its columns unset (NaN). Real-time safe.
+class PassivityRecorder {
+ public:
+  explicit PassivityRecorder(const Log& log);
+  void Record(const Bilateral& system, Log* log) const noexcept;
+
+ private:
+  std::array<int, 8> at_;
+};
+
+/// The channel's energy over a log with AddPassivityChannels' channels, read chunk by chunk:
+/// the lowest sum over the joints of E_in_l + E_in_f - E_out_l - E_out_f (at most 0), per side
+/// the lowest W (at most 0), the energy dissipated, and the share of rows in which the
+/// dissipated energy grew. All NaN for a log without an observer's values.
+struct ChannelEnergy {
+  double min_energy = std::numeric_limits<double>::quiet_NaN();
+  double observed_min[2] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  double dissipated[2] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  double damping_fraction[2] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+};
+ChannelEnergy ScoreChannelEnergy(const Log& log);
+
 /// Per-joint metrics of one trial.
 struct TrialMetrics {
   std::string controller;

@@ -128,6 +128,41 @@ SaturationTime Saturation(const Columns& flags, double dt) {
   return s;
 }
 
+ChannelEnergy ScoreChannelEnergy(const Log& L) {
+  ChannelEnergy e;
+  const std::size_t n = L.rows();
+  if (n == 0 || L.Find("ein_l") < 0) return e;
+  const char* const names[2][4] = {{"ein_l", "eout_l", "w_l", "pcd_l"}, {"ein_f", "eout_f", "w_f", "pcd_f"}};
+  double lowest = 0, observed[2] = {0, 0}, previous[2] = {0, 0};
+  Eigen::Index damped[2] = {0, 0};
+  // Chunk by chunk, so that a spilled log's scoring holds one chunk of these channels.
+  for (std::size_t begin = 0; begin < n; begin += Log::kDefaultChunkRows) {
+    const auto rows = [&](const char* name) { return L.Values(L.Index(name), begin, Log::kDefaultChunkRows); };
+    Eigen::MatrixXd in[2], out[2], w[2], pcd[2];
+    for (int side = 0; side < 2; ++side) {
+      in[side] = rows(names[side][0]), out[side] = rows(names[side][1]);
+      w[side] = rows(names[side][2]), pcd[side] = rows(names[side][3]);
+    }
+    if (!in[0].allFinite() || !in[1].allFinite()) return ChannelEnergy{};  // a controller without an observer
+    lowest = std::min(lowest, (in[0] + in[1] - out[0] - out[1]).rowwise().sum().minCoeff());
+    for (int side = 0; side < 2; ++side) {
+      observed[side] = std::min(observed[side], w[side].minCoeff());
+      const Eigen::VectorXd total = pcd[side].rowwise().sum();
+      for (Eigen::Index k = 0; k < total.size(); ++k) {
+        damped[side] += total(k) > previous[side];
+        previous[side] = total(k);
+      }
+    }
+  }
+  e.min_energy = lowest;
+  for (int side = 0; side < 2; ++side) {
+    e.observed_min[side] = observed[side];
+    e.dissipated[side] = previous[side];
+    e.damping_fraction[side] = static_cast<double>(damped[side]) / static_cast<double>(n);
+  }
+  return e;
+}
+
 TrialMetrics Score(const ExperimentConfig& config, const TrialLog& trial) {
   TrialMetrics m;
   const Log& L = trial.log;
@@ -151,21 +186,12 @@ TrialMetrics Score(const ExperimentConfig& config, const TrialLog& trial) {
     const double e = (q_l.row(k) - q_f.row(k)).cwiseAbs().maxCoeff();
     m.max_position_error = std::isfinite(e) ? std::max(m.max_position_error, e) : 1e9;
   }
-  if (n > 0 && L.Find("ein_l") >= 0) {
-    const Eigen::MatrixXd ein[2] = {L.Values("ein_l"), L.Values("ein_f")}, eout[2] = {L.Values("eout_l"), L.Values("eout_f")},
-                          w[2] = {L.Values("w_l"), L.Values("w_f")}, pcd[2] = {L.Values("pcd_l"), L.Values("pcd_f")};
-    if (ein[0].allFinite() && ein[1].allFinite()) {
-      const Eigen::VectorXd channel = (ein[0] + ein[1] - eout[0] - eout[1]).rowwise().sum();
-      m.channel_min_energy = std::min(0.0, channel.minCoeff());
-      for (int side = 0; side < 2; ++side) {
-        m.observed_min[side] = std::min(0.0, w[side].minCoeff());
-        const Eigen::VectorXd total = pcd[side].rowwise().sum();
-        m.dissipated[side] = total(n - 1);
-        Eigen::Index damped = total(0) > 0;
-        for (Eigen::Index k = 1; k < n; ++k) damped += total(k) > total(k - 1);
-        m.damping_fraction[side] = static_cast<double>(damped) / static_cast<double>(n);
-      }
-    }
+  const ChannelEnergy channel = ScoreChannelEnergy(L);
+  m.channel_min_energy = channel.min_energy;
+  for (int side = 0; side < 2; ++side) {
+    m.observed_min[side] = channel.observed_min[side];
+    m.dissipated[side] = channel.dissipated[side];
+    m.damping_fraction[side] = channel.damping_fraction[side];
   }
   // The group's formulas (TrialMetrics) over the whole log. RMS(ext_L) = RMS(tau_h_hat), and
   // RMSE(ext_L + ext_F) = RMSE(tau_e_hat - tau_h_hat): only the normalizer's sign differs, which

@@ -57,6 +57,33 @@ void AddTrialWeight(const ExperimentConfig& config, int magnitude, sim::ArmSetup
   leader->payloads.push_back(p);
 }
 
+void AddPassivityChannels(Log* log, int joints) {
+  for (const char* side : {"l", "f"}) {
+    const std::string who = side[0] == 'l' ? "leader" : "follower";
+    log->AddJoints(std::string("ein_") + side, "J", joints, "energy the " + who + " has put into the channel (E_in)");
+    log->AddJoints(std::string("eout_") + side, "J", joints, "energy the channel has given out at the " + who + " (E_out)");
+    log->AddJoints(std::string("w_") + side, "J", joints,
+                   "the " + who + "'s observed channel energy W = E_in of the other side as received - E_out");
+    log->AddJoints(std::string("pcd_") + side, "J", joints, "energy the passivity controller has dissipated at the " + who);
+  }
+}
+
+PassivityRecorder::PassivityRecorder(const Log& log)
+    : at_{log.Index("ein_l"), log.Index("eout_l"), log.Index("w_l"), log.Index("pcd_l"),
+          log.Index("ein_f"), log.Index("eout_f"), log.Index("w_f"), log.Index("pcd_f")} {}
+
+void PassivityRecorder::Record(const Bilateral& system, Log* log) const noexcept {
+  for (int side = 0; side < 2; ++side) {
+    const PassivityObserver* o = system.side(side).passivity();
+    if (!o) continue;
+    const int* at = &at_[4 * static_cast<std::size_t>(side)];
+    log->Set(at[0], o->energy_in());
+    log->Set(at[1], o->energy_out());
+    log->Set(at[2], o->observed());
+    log->Set(at[3], o->dissipated());
+  }
+}
+
 Log MakeTrialLog(int n, std::size_t rows, const std::string& run, double duration) {
   Log log;
   log.AddScalar("t", "s", "time at the start of the cycle");
@@ -71,15 +98,7 @@ Log MakeTrialLog(int n, std::size_t rows, const std::string& run, double duratio
   log.AddScalar("scale", "N", "kitchen-scale reading, 0.1 g resolution (hard contact; 0 otherwise)");
   log.AddJoints("sat_l", "1", n, "1 where the leader's supervisor clamped the joint's torque at its limit this cycle");
   log.AddJoints("sat_f", "1", n, "1 where the follower's supervisor clamped the joint's torque at its limit this cycle");
-  // The channel's passivity observer at each side (controller/teleop/passivity.h).
-  for (const char* side : {"l", "f"}) {
-    const std::string who = side[0] == 'l' ? "leader" : "follower";
-    log.AddJoints(std::string("ein_") + side, "J", n, "energy the " + who + " has put into the channel (E_in)");
-    log.AddJoints(std::string("eout_") + side, "J", n, "energy the channel has given out at the " + who + " (E_out)");
-    log.AddJoints(std::string("w_") + side, "J", n,
-                  "the " + who + "'s observed channel energy W = E_in of the other side as received - E_out");
-    log.AddJoints(std::string("pcd_") + side, "J", n, "energy the passivity controller has dissipated at the " + who);
-  }
+  AddPassivityChannels(&log, n);
   ReserveLog(&log, rows, run, duration < 0 ? 0.002 * static_cast<double>(rows) : duration);
   return log;
 }
@@ -110,8 +129,7 @@ class TrialHooks final : public LoopHooks {
         channels_{log.Index("t"), log.Index("q_l"), log.Index("q_f"), log.Index("dq_l"), log.Index("dq_f"),
                   log.Index("tau_h_hat"), log.Index("tau_e_hat"), log.Index("tau_h_true"), log.Index("tau_e_true"),
                   log.Index("scale"), log.Index("sat_l"), log.Index("sat_f")},
-        passivity_{log.Index("ein_l"), log.Index("eout_l"), log.Index("w_l"), log.Index("pcd_l"),
-                   log.Index("ein_f"), log.Index("eout_f"), log.Index("w_f"), log.Index("pcd_f")} {
+        passivity_(log) {
     human_.setZero(lm_.dof());
   }
 
@@ -153,15 +171,7 @@ class TrialHooks final : public LoopHooks {
     log_.Set(c[10], flags_);
     SaturationFlags(system_.follower().saturated_joints(), system_.follower().dof(), &flags_);
     log_.Set(c[11], flags_);
-    for (int side = 0; side < 2; ++side) {
-      const PassivityObserver* o = system_.side(side).passivity();
-      const int* at = &passivity_[4 * side];
-      if (!o) continue;  // a controller without an observer: its columns stay unset (NaN)
-      log_.Set(at[0], o->energy_in());
-      log_.Set(at[1], o->energy_out());
-      log_.Set(at[2], o->observed());
-      log_.Set(at[3], o->dissipated());
-    }
+    passivity_.Record(system_, &log_);
   }
 
  private:
@@ -178,7 +188,7 @@ class TrialHooks final : public LoopHooks {
   double weight_;
   int weight_link_, scale_, weight_body_;
   std::array<int, 12> channels_;
-  std::array<int, 8> passivity_;
+  PassivityRecorder passivity_;
   JointVector human_, q_l_, flags_;
   Jacobian J_;
   double t_ = 0, loaded_ = 1;

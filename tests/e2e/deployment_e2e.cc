@@ -704,8 +704,10 @@ void DelayedWithPassivity(const std::string& architecture, const std::string& na
   ExpectLinkedThroughout(p);
   for (const json* s : {&p.leader, &p.follower}) {
     EXPECT_TRUE((*s)["passivity"]["controller"].get<bool>());
-    // 100 ms and up to a cycle at each end and the relay's own wake-up.
-    EXPECT_NEAR((*s)["rtt_median"].get<double>(), 0.103, 0.004) << (*s)["role"];
+    // 100 ms of path, then up to a cycle's wait at each receiver and the relay's wake-up: medians
+    // of 103 to 108 ms measured in six runs.
+    EXPECT_GE((*s)["rtt_median"].get<double>(), 0.100) << (*s)["role"];
+    EXPECT_LE((*s)["rtt_median"].get<double>(), 0.112) << (*s)["role"];
     EXPECT_GT((*s)["time_linked"].get<double>(), kOperated) << (*s)["role"];
   }
   const Energies l = ReadEnergies(p.dir / "leader", "leader"), f = ReadEnergies(p.dir / "follower", "follower");

@@ -40,6 +40,8 @@ struct SceneFile {
     a->Visit("control_period", &scene.control_period);  // [s]
     a->Visit("timestep", &scene.timestep);              // [s], physics substep; divides the period
     a->Visit("seed", &scene.seed);                      // of every random source of the plant
+    a->Visit("solver", &scene.solver);                  // MuJoCo's constraint solver over the MJCF's
+    a->Visit("filter_contacts", &scene.filter_contacts);  // drop geom pairs that cannot touch (default true)
     a->Visit("arms", &arms, kRequired);
   }
 };

@@ -1,6 +1,7 @@
 add_library(s4c_sim
   mjcf_from_urdf.cc
   world.cc
+  physics_profile.cc
   door.cc
   door_hand.cc
   video_writer.cc

@@ -28,6 +28,190 @@ void AddToVfs(mjVFS* vfs, const std::string& name, const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+Vec3 At(const mjtNum* p) { return Vec3(p[0], p[1], p[2]); }
+
+// A geom's reach: every point it can ever occupy lies within `radius` of `centre`; with
+// `plane_normal` set, the chain's hinges about that normal were skipped, so the bound only holds
+// for heights along it (the sphere is valid for a plane with that normal only).
+struct Reach {
+  Vec3 centre = Vec3::Zero();
+  double radius = 0;
+  bool everywhere = false;
+};
+
+// The hinges from the world down to `body`, outermost first.
+std::vector<int> ChainHinges(const mjModel* m, int body, bool* other_joint) {
+  std::vector<int> chain;
+  for (int b = body; b > 0; b = m->body_parentid[b]) {
+    if (m->body_mocapid[b] >= 0) *other_joint = true;  // moved by the caller, anywhere
+    for (int j = m->body_jntadr[b] + m->body_jntnum[b] - 1; j >= m->body_jntadr[b] && m->body_jntnum[b] > 0; --j) {
+      if (m->jnt_type[j] == mjJNT_HINGE) chain.push_back(j);
+      else *other_joint = true;
+    }
+  }
+  std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
+double Extent(const mjModel* m, const mjData* d, int g, const Vec3& n);
+
+// `skip_about`: hinges at the chain's start whose axis is parallel to it are skipped (null: none).
+Reach GeomReach(const mjModel* m, const mjData* d, int g, const Vec3* skip_about) {
+  Reach r;
+  bool other = false;
+  std::vector<int> chain = ChainHinges(m, m->geom_bodyid[g], &other);
+  if (other) {
+    r.everywhere = true;
+    return r;
+  }
+  std::size_t first = 0;
+  if (skip_about)
+    while (first < chain.size() && std::fabs(std::fabs(At(d->xaxis + 3 * chain[first]).dot(*skip_about)) - 1.0) < 1e-9) ++first;
+  const Vec3 c = At(d->geom_xpos + 3 * g);
+  r.radius = m->geom_rbound[g] + m->geom_margin[g];
+  if (first == chain.size()) {
+    // Fixed, or turning only about the normal: its height and its extent along the normal never
+    // change.
+    r.centre = c;
+    if (skip_about) r.radius = Extent(m, d, g, *skip_about) + m->geom_margin[g];
+    return r;
+  }
+  r.centre = At(d->xanchor + 3 * chain[first]);
+  Vec3 from = r.centre;
+  for (std::size_t i = first + 1; i < chain.size(); ++i) {
+    const Vec3 a = At(d->xanchor + 3 * chain[i]);
+    r.radius += (a - from).norm();
+    from = a;
+  }
+  r.radius += (c - from).norm();
+  return r;
+}
+
+bool MayCollide(const mjModel* m, int g1, int g2) {
+  const bool bits = (m->geom_contype[g1] & m->geom_conaffinity[g2]) || (m->geom_contype[g2] & m->geom_conaffinity[g1]);
+  return bits && m->body_weldid[m->geom_bodyid[g1]] != m->body_weldid[m->geom_bodyid[g2]];
+}
+
+// Distance from point `p` to geom `g` if `g` is a box fixed in the world, else to its bounding
+// sphere.
+double DistanceToFixed(const mjModel* m, const mjData* d, int g, const Vec3& p) {
+  const Vec3 c = At(d->geom_xpos + 3 * g);
+  if (m->geom_type[g] != mjGEOM_BOX) return std::max(0.0, (p - c).norm() - m->geom_rbound[g]);
+  const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->geom_xmat + 9 * g);
+  const Vec3 local = R.transpose() * (p - c), half = At(m->geom_size + 3 * g);
+  return (local - local.cwiseMax(-half).cwiseMin(half)).norm();
+}
+
+// Welded to the world and not a mocap body (which MuJoCo also welds to the world, but the caller
+// moves).
+bool Fixed(const mjModel* m, int g) {
+  const int b = m->geom_bodyid[g];
+  return m->body_weldid[b] == 0 && m->body_mocapid[b] < 0;
+}
+
+// Half the extent of geom `g` along unit vector `n` (its support), or its bounding radius for a
+// shape without a closed form here.
+double Extent(const mjModel* m, const mjData* d, int g, const Vec3& n) {
+  const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->geom_xmat + 9 * g);
+  const Vec3 l = R.transpose() * n, s = At(m->geom_size + 3 * g);
+  switch (m->geom_type[g]) {
+    case mjGEOM_SPHERE: return s.x();
+    case mjGEOM_CAPSULE: return s.x() + std::fabs(l.z()) * s.y();
+    case mjGEOM_CYLINDER: return s.x() * std::sqrt(std::max(0.0, 1 - l.z() * l.z())) + std::fabs(l.z()) * s.y();
+    case mjGEOM_BOX: return l.cwiseAbs().dot(s);
+    case mjGEOM_ELLIPSOID: return l.cwiseProduct(s).norm();
+    default: return m->geom_rbound[g];
+  }
+}
+
+bool MayTouch(const mjModel* m, const mjData* d, int g1, int g2) {
+  if (m->geom_type[g2] == mjGEOM_PLANE) std::swap(g1, g2);
+  if (m->geom_type[g1] == mjGEOM_PLANE) {
+    if (!Fixed(m, g1)) return true;  // a moving plane: no bound here
+    const Vec3 n(d->geom_xmat[9 * g1 + 2], d->geom_xmat[9 * g1 + 5], d->geom_xmat[9 * g1 + 8]);
+    const Reach r = GeomReach(m, d, g2, &n);
+    // A plane collides with what is below its surface (MuJoCo's plane is one-sided).
+    return r.everywhere || n.dot(r.centre - At(d->geom_xpos + 3 * g1)) - r.radius <= m->geom_margin[g1];
+  }
+  if (Fixed(m, g2)) std::swap(g1, g2);
+  const Reach b = GeomReach(m, d, g2, nullptr);
+  if (b.everywhere) return true;
+  if (Fixed(m, g1)) return DistanceToFixed(m, d, g1, b.centre) - m->geom_margin[g1] <= b.radius;
+  const Reach a = GeomReach(m, d, g1, nullptr);
+  return a.everywhere || (a.centre - b.centre).norm() <= a.radius + b.radius;
+}
+
+}  // namespace
+
+ContactFilter FilterUnreachableContacts(mjModel* m, const mjData* d) {
+  ContactFilter f;
+  const int n = m->ngeom;
+  f.contype_before.assign(m->geom_contype, m->geom_contype + n);
+  f.conaffinity_before.assign(m->geom_conaffinity, m->geom_conaffinity + n);
+  std::vector<std::vector<int>> pairs(n);  // the pairs that may touch, both ways
+  for (int g1 = 0; g1 < n; ++g1)
+    for (int g2 = g1 + 1; g2 < n; ++g2) {
+      if (!MayCollide(m, g1, g2)) continue;
+      ++f.pairs_before;
+      if (!MayTouch(m, d, g1, g2)) continue;
+      ++f.pairs_after;
+      pairs[g1].push_back(g2);
+      pairs[g2].push_back(g1);
+    }
+  for (int g = 0; g < n; ++g)
+    if (pairs[g].empty() && (m->geom_contype[g] || m->geom_conaffinity[g])) f.unreachable.push_back(g);
+  if (f.pairs_after == 0) {
+    for (int g = 0; g < n; ++g) m->geom_contype[g] = m->geom_conaffinity[g] = 0;
+    m->opt.disableflags |= mjDSBL_CONTACT;
+    f.contacts_off = true;
+    return f;
+  }
+  // New masks that let exactly the pairs left collide: each geom of a vertex cover of those pairs
+  // (picked greedily, most uncovered pairs first) gets a bit of its own as its conaffinity, and
+  // every geom that may touch it carries that bit in its contype. Geoms i and k then collide iff
+  // one carries the other's bit, i.e. iff (i, k) is a pair left. 31 bits: beyond that, only the
+  // geoms with no pair at all are turned off.
+  std::vector<int> cover;
+  std::vector<std::vector<bool>> covered(n);
+  for (int g = 0; g < n; ++g) covered[g].assign(pairs[g].size(), false);
+  std::vector<int> open(n);
+  for (int g = 0; g < n; ++g) open[g] = static_cast<int>(pairs[g].size());
+  while (true) {
+    const int g = static_cast<int>(std::max_element(open.begin(), open.end()) - open.begin());
+    if (open[g] == 0) break;
+    cover.push_back(g);
+    for (std::size_t i = 0; i < pairs[g].size(); ++i) {
+      if (covered[g][i]) continue;
+      covered[g][i] = true;
+      const int k = pairs[g][i];
+      const auto back = std::find(pairs[k].begin(), pairs[k].end(), g) - pairs[k].begin();
+      covered[k][back] = true;
+      --open[g];
+      --open[k];
+    }
+  }
+  if (cover.size() <= 31) {
+    std::vector<int> type(n, 0), affinity(n, 0);
+    for (std::size_t b = 0; b < cover.size(); ++b) {
+      const int bit = 1 << b, g = cover[b];
+      affinity[g] |= bit;
+      for (const int k : pairs[g]) type[k] |= bit;
+    }
+    for (int g = 0; g < n; ++g) {
+      m->geom_contype[g] = type[g];
+      m->geom_conaffinity[g] = affinity[g];
+    }
+    f.exact = true;
+  } else {
+    for (const int g : f.unreachable) m->geom_contype[g] = m->geom_conaffinity[g] = 0;
+  }
+  return f;
+}
+
 // MuJoCo's frictionloss is a soft constraint. While it holds (|force| < F_s) it acts as the
 // damper c of world.h, so a joint "sticking" under a torque below F_s creeps at tau / c; and
 // its force only reaches F_s once |a0 + b v| d A > F_s, b = 2 / (d_max timeconst) (a0 the
@@ -50,7 +234,27 @@ void HardenDryFriction(mjModel* m, int dof, double impedance) noexcept {
   imp[1] = impedance;
 }
 
+void SolverSettings::Validate() const {
+  if (iterations < 0 || iterations > 10000)
+    throw FieldError(&iterations, "solver: iterations", "expected 0 (the MJCF's) or 1 to 10000, found " + std::to_string(iterations));
+  if (!(tolerance < 0 || (tolerance >= 0 && tolerance <= 1e-2)))
+    throw FieldError(&tolerance, "solver: tolerance",
+                     "expected 0 to 0.01 (or < 0: the MJCF's), found " + FormatNumber(tolerance));
+}
+
+void SolverSettings::Apply(mjOption* opt) const noexcept {
+  switch (kind) {
+    case SolverKind::kScene: break;
+    case SolverKind::kNewton: opt->solver = mjSOL_NEWTON; break;
+    case SolverKind::kCG: opt->solver = mjSOL_CG; break;
+    case SolverKind::kPGS: opt->solver = mjSOL_PGS; break;
+  }
+  if (iterations > 0) opt->iterations = iterations;
+  if (tolerance >= 0) opt->tolerance = tolerance;
+}
+
 void SceneConfig::Validate() const {
+  solver.Validate();
   if (mjcf_path.empty()) throw ConfigError("scene: mjcf: no scene file given");
   // Stated limits (controller/limits.h, docs/configuration.md): a timestep of 1e-9 s divides
   // 2 ms exactly and would take two million substeps per cycle.
@@ -154,7 +358,9 @@ World::World(const SceneConfig& config) : config_(config) {
                       ": <option integrator>: lockstep stepping (mj_step1/mj_step2) needs \"Euler\"");
   }
   model_->opt.timestep = config_.timestep;
+  config_.solver.Apply(&model_->opt);
   data_ = mj_makeData(model_);
+  profiling_ = PhysicsProfileEnabled();
   body_owner_.assign(model_->nbody, {-1, -1});
   for (int b = 0; b < model_->nbody; ++b) {
     const char* name = mj_id2name(model_, mjOBJ_BODY, b);
@@ -193,6 +399,7 @@ World::World(const SceneConfig& config) : config_(config) {
     for (int k = 0; k < n; ++k) data_->qpos[arm.qpos_adr_[k]] = setup.q_initial(k);
   }
   mj_forward(model_, data_);
+  if (config_.filter_contacts) contact_filter_ = FilterUnreachableContacts(model_, data_);
 
   for (size_t i = 0; i < arms_.size(); ++i) {
     SimArm& arm = *arms_[i];
@@ -229,7 +436,14 @@ World::World(const SceneConfig& config) : config_(config) {
   qfrc_contact_.assign(static_cast<size_t>(std::max(model_->nv, 1)), 0.0);
 }
 
-World::~World() = default;
+World::~World() {
+  if (!profiling_ || !data_) return;
+  for (int t = 0; t < mjNTIMER; ++t) {
+    profile_.seconds[t] = data_->timer[t].duration;
+    profile_.calls[t] = data_->timer[t].number;
+  }
+  AddPhysicsProfile(profile_);
+}
 
 World::MujocoOwner::~MujocoOwner() {
   if (world->data_) mj_deleteData(world->data_);
@@ -527,6 +741,12 @@ Status World::Step() noexcept {
       for (auto& arm : arms_)
         for (int k = 0; k < arm->dof_; ++k) arm->ddq_true_(k) = data_->qacc[arm->dof_adr_[k]];
     AccumulateContacts(weight);
+    if (profiling_) {
+      ++profile_.substeps;
+      profile_.contacts += data_->ncon;
+      profile_.constraint_rows += data_->nefc;
+      profile_.solver_iterations += data_->solver_iter;
+    }
   }
   for (auto& arm : arms_) arm->Sample(model_, data_);
   if (fault_pending_) {

@@ -15,6 +15,8 @@
 #include <s4c/controller/model/robot_model.h>
 #include <s4c/sim/mjcf_from_urdf.h>
 #include <s4c/controller/plant.h>
+#include <s4c/controller/serialize.h>
+#include <s4c/sim/physics_profile.h>
 
 #include <mujoco/mujoco.h>
 
@@ -49,12 +51,39 @@ struct ArmSetup {
   std::vector<Payload> payloads;  ///< masses mounted on links (plant only; the controller does not know them)
 };
 
+/// MuJoCo's constraint solver, as a scene file may set it over the MJCF's <option>.
+enum class SolverKind : std::uint8_t { kScene, kNewton, kCG, kPGS };
+constexpr std::array<EnumName<SolverKind>, 4> NamesOf(SolverKind) {
+  return {{{SolverKind::kScene, "scene"}, {SolverKind::kNewton, "newton"}, {SolverKind::kCG, "cg"}, {SolverKind::kPGS, "pgs"}}};
+}
+
+/// A scene file's `solver:` block; each field left at its default keeps the MJCF's setting.
+/// docs/benchmarks.md has the accuracy check that chose the scenes' settings.
+struct SolverSettings {
+  SolverKind kind = SolverKind::kScene;
+  int iterations = 0;      ///< most solver iterations per substep; 0: the MJCF's
+  double tolerance = -1;   ///< MuJoCo's stopping tolerance (relative cost improvement); < 0: the MJCF's
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("kind", &kind);              // scene (the MJCF's), newton, cg or pgs
+    a->Visit("iterations", &iterations);  // 1..10000, 0: the MJCF's
+    a->Visit("tolerance", &tolerance);    // 0 (never stop early) to 1e-2; < 0: the MJCF's
+  }
+  /// Throws FieldError naming the field.
+  void Validate() const;
+  /// Writes the settings that are set into the model's options.
+  void Apply(mjOption* opt) const noexcept;
+};
+
 struct SceneConfig {
   std::string mjcf_path;          ///< the scene MJCF (floor, lights, cameras, mounts with includes)
   std::vector<ArmSetup> arms;
   double control_period = 0.002;  ///< [s]
   double timestep = 0.0005;       ///< physics substep [s]; must divide the control period
   std::uint64_t seed = 1;         ///< seeds every random source of the plant
+  SolverSettings solver;          ///< over the MJCF's <option>
+  /// FilterUnreachableContacts when built (off only to check that it changes nothing).
+  bool filter_contacts = true;
   /// Arms of `arms` not to build (a per-arm program simulates only its own arm): each one's
   /// include becomes an empty MJCF, so the scene file and its MJCF serve one arm as well as
   /// both. The arms kept draw from the random streams they draw from in the full scene.
@@ -65,6 +94,29 @@ struct SceneConfig {
 };
 
 class World;
+
+/// What FilterUnreachableContacts did.
+struct ContactFilter {
+  int pairs_before = 0;         ///< geom pairs the scene's contype/conaffinity let collide
+  int pairs_after = 0;          ///< of those, the pairs that can touch
+  std::vector<int> unreachable; ///< geoms left with no pair
+  bool exact = false;           ///< the masks now let exactly pairs_after collide (else: only unreachable geoms are off)
+  bool contacts_off = false;    ///< no pair left: MuJoCo's contact phase is off
+  std::vector<int> contype_before, conaffinity_before;  ///< the scene's masks, per geom
+};
+
+/// Rewrites the geoms' contype/conaffinity so that only the geom pairs that some motion of the
+/// model's joints can bring into contact collide (of those the scene's masks let collide), so that
+/// MuJoCo's collision phase never tests the others; with no pair left, turns the contact phase
+/// off. `d` must hold mj_forward's kinematics.
+/// The test is a bound, never a guess: each geom's reach is a sphere about the anchor of the
+/// first hinge of its kinematic chain whose radius adds the fixed distances between successive
+/// hinge anchors, the geom's centre and its bounding radius (so joint limits are ignored, and a
+/// chain with a slide, ball or free joint reaches everywhere). A plane is reached only if the
+/// sphere's lowest point passes it; hinges whose axis is the plane's normal do not change a
+/// point's height, so such a chain's sphere starts at its first other hinge. Two geoms of one
+/// rigid body, or both fixed to the world, never collide in MuJoCo and are not counted.
+ContactFilter FilterUnreachableContacts(mjModel* m, const mjData* d);
 
 /// Why World::Step returned kFault: the first fault of the world (later ones are not kept).
 struct SimFault {
@@ -222,6 +274,8 @@ class World {
   const std::vector<std::pair<std::string, std::string>>& generated_mjcf() const noexcept {
     return generated_;
   }
+  /// The collision pairs the World left to MuJoCo (FilterUnreachableContacts, run when built).
+  const ContactFilter& contact_filter() const noexcept { return contact_filter_; }
   /// The scene configuration this world was built from (without the omitted arms).
   const SceneConfig& config() const noexcept { return config_; }
 
@@ -263,6 +317,11 @@ class World {
   std::vector<std::unique_ptr<SimArm>> arms_;
   std::vector<std::pair<std::string, std::string>> generated_;
   std::vector<mjtNum> efc_contact_, qfrc_contact_;
+  // Counts of the physics profile (physics_profile.h), kept only while profiling was on when the
+  // World was built; MuJoCo's timers are in data_.
+  ContactFilter contact_filter_;
+  bool profiling_ = false;
+  PhysicsProfile profile_;
 };
 
 }  // namespace s4c::sim

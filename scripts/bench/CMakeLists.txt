@@ -20,3 +20,6 @@ target_link_libraries(bench_door PRIVATE s4c::scenarios benchmark::benchmark s4c
 
 add_executable(bench_udp_link bench_udp_link.cc)
 target_link_libraries(bench_udp_link PRIVATE s4c::hw s4c_warnings)
+
+add_executable(bench_physics bench_physics.cc)
+target_link_libraries(bench_physics PRIVATE s4c::scenarios s4c_warnings)

@@ -6,6 +6,7 @@ project(s4c VERSION 0.1.0 LANGUAGES CXX)
 #   s4c::sim         (MuJoCo scene, simulated arms, lockstep world, OSMesa renderer)
 #   s4c::hw          (hardware side; the libbarrett backend behind S4C_WITH_LIBBARRETT)
 #   s4c::scenarios   (scenario runners, scoring, reports, the s4c command line)
+#   s4c-view         (the live viewer, optional: GLFW 3; viewer/CMakeLists.txt)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -50,7 +51,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # tree has the same layout under include/.
 set(S4C_BUILD_INCLUDE_DIR ${CMAKE_BINARY_DIR}/include)
 file(MAKE_DIRECTORY ${S4C_BUILD_INCLUDE_DIR}/s4c)
-foreach(part controller sim scenarios hw)
+foreach(part controller sim scenarios hw viewer)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${part} ${S4C_BUILD_INCLUDE_DIR}/s4c/${part} SYMBOLIC)
 endforeach()
 
@@ -72,6 +73,7 @@ add_subdirectory(controller)
 add_subdirectory(sim)
 add_subdirectory(hw)
 add_subdirectory(scenarios)
+add_subdirectory(viewer)
 
 include(cmake/install.cmake)
 

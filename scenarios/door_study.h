@@ -18,6 +18,7 @@
 
 #include <s4c/controller/run/log.h>
 #include <s4c/scenarios/claims.h>
+#include <s4c/scenarios/cycle_observer.h>
 #include <s4c/scenarios/experiments.h>
 #include <s4c/sim/door.h>
 #include <s4c/sim/door_hand.h>
@@ -223,9 +224,12 @@ constexpr double kDoorSeparationLimit = 0.5;
 
 /// Runs one controller through the plan. Renders key frames (and a video) if asked. With
 /// `stop_when_unstable`, the run ends at the first fault or separation (the log ends there).
+/// With `observer`, calls it after every cycle (with the phase and the hand's target) and ends
+/// the run early when it returns false.
 DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controller,
                      const DoorRenderRequest& render = {},
-                     const std::function<void(double)>& progress = {}, bool stop_when_unstable = false);
+                     const std::function<void(double)>& progress = {}, bool stop_when_unstable = false,
+                     CycleObserver* observer = nullptr);
 
 DoorMetrics ScoreDoor(const DoorStudyConfig& config, const DoorLog& log);
 

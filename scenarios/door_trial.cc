@@ -332,7 +332,8 @@ sim::SceneConfig DoorScene(const DoorStudyConfig& config, std::uint64_t seed) {
 }
 
 DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controller, const DoorRenderRequest& render,
-                     const std::function<void(double)>& progress, bool stop_when_unstable) {
+                     const std::function<void(double)>& progress, bool stop_when_unstable,
+                     CycleObserver* observer) {
   sim::World world(DoorScene(config, config.settings.seed));
   sim::Door door(world, config.door);
   Bilateral system(world, MakeBilateralConfig(config.settings, controller));
@@ -353,11 +354,23 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   const std::size_t every = static_cast<std::size_t>(std::lround(4.0 / world.control_period()));  // 4 s simulated
   const sim::SimArm& leader = world.arm("leader");
   const sim::SimArm& follower = world.arm("follower");
+  CycleInfo info;  // for the observer: the plan's target at the cycle's start, as the hooks applied it
+  info.cycles = cycles;
+  sim::HandTarget target;
+  int phase = 0;
   for (std::size_t c = 0; c < cycles; ++c) {
+    if (observer) info.t = world.time();
     system.Cycle(&hooks);
     hooks.Rethrow();
     log.log.Spill();
     if (progress && (c + 1) % every == 0) progress(static_cast<double>(c + 1) / cycles);
+    if (observer) {
+      plan.At(info.t, &target, &phase);
+      info.cycle = c;
+      info.phase = config.hand.waypoints[static_cast<std::size_t>(phase)].name.c_str();
+      info.hand_target = &target;
+      if (!observer->AfterCycle(world, info)) break;
+    }
     // What follows a fault or a separation is not the controller's behaviour any more.
     if (stop_when_unstable && (system.loop().faulted_cycles() > 0 ||
                                (leader.TrueQ() - follower.TrueQ()).cwiseAbs().maxCoeff() >= kDoorSeparationLimit))

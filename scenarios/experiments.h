@@ -12,6 +12,7 @@
 
 #include <s4c/controller/run/log.h>
 #include <s4c/scenarios/bilateral.h>
+#include <s4c/scenarios/cycle_observer.h>
 #include <s4c/scenarios/scoring.h>
 
 #include <array>
@@ -236,9 +237,11 @@ double WeightLoaded(const ExperimentConfig& config, double t) noexcept;
 void AddTrialWeight(const ExperimentConfig& config, int magnitude, sim::ArmSetup* leader);
 
 /// Runs one trial of `controller`. Real-time rules hold inside the loop; the log is preallocated.
-/// With `end_png`, renders the last state from the experiment's camera to that file.
+/// With `end_png`, renders the last state from the experiment's camera to that file. With
+/// `observer`, calls it after every cycle (with the operator's torque or the weight hung on) and
+/// ends the trial early when it returns false.
 TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial,
-                  const std::string& end_png = "");
+                  const std::string& end_png = "", CycleObserver* observer = nullptr);
 
 /// Metrics of a trial log, by the primitives of scoring.h.
 TrialMetrics Score(const ExperimentConfig& config, const TrialLog& log);

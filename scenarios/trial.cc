@@ -197,7 +197,7 @@ class TrialHooks final : public LoopHooks {
 }  // namespace
 
 TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller, int magnitude, int trial,
-                  const std::string& end_png) {
+                  const std::string& end_png, CycleObserver* observer) {
   sim::SceneConfig scene = LoadScene(ModelPath(config.scene));
   scene.seed = TrialSeed(config, magnitude, trial);
   for (auto& arm : scene.arms) arm.q_initial = config.start;
@@ -211,12 +211,36 @@ TrialLog RunTrial(const ExperimentConfig& config, const std::string& controller,
                              std::to_string(trial),
                          config.duration);
   TrialHooks hooks(config, magnitude, trial, world, system, out.log);
+  // Without an observer, the loop's own Run; with one, the same cycles one at a time, each
+  // followed by the observer (the operator's input recomputed from the cycle's start time, as
+  // the hooks applied it).
+  const auto run = [&](LoopHooks* h) {
+    if (observer == nullptr) {
+      system.loop().Run(cycles, h);
+      return;
+    }
+    CycleInfo info;
+    info.cycles = cycles;
+    JointVector tau_h = JointVector::Zero(world.arm("leader").dof());
+    for (std::size_t c = 0; c < cycles; ++c) {
+      info.cycle = c;
+      info.t = world.time();
+      system.Cycle(h);
+      if (config.kind == ExperimentKind::kHardContact) {
+        info.weight_kg = WeightLoaded(config, info.t) * config.WeightKg(magnitude);
+      } else {
+        OperatorTorque(config, magnitude, trial, info.t, &tau_h);
+        info.operator_torque = &tau_h;
+      }
+      if (!observer->AfterCycle(world, info)) break;
+    }
+  };
   if (config.group_log_dir.empty()) {
-    system.loop().Run(cycles, &hooks);
+    run(&hooks);
   } else {
     GroupLogRecorder recorder(system, static_cast<int>(cycles), GroupLogMeta(config, controller, scene.seed));
     HookChain both({&hooks, &recorder});
-    system.loop().Run(cycles, &both);
+    run(&both);
     const std::string name = config.name + "_m" + std::to_string(magnitude) + "_t" + std::to_string(trial);
     WriteGroupLog((std::filesystem::path(config.group_log_dir) / GroupLogFolder(name, controller)).string(), recorder.log());
   }

@@ -5,6 +5,7 @@ add_library(s4c_sim
   door_hand.cc
   video_writer.cc
   offscreen_renderer.cc
+  png_writer.cc
 )
 add_library(s4c::sim ALIAS s4c_sim)
 target_link_libraries(s4c_sim

@@ -1,6 +1,6 @@
 #pragma once
 // Headless rendering of a MuJoCo scene from one of the model's named cameras, through an OSMesa
-// (software) OpenGL context, plus a small PNG writer. Used for scenario snapshots and videos.
+// (software) OpenGL context; the PNG writer is in image.h. Used for scenario snapshots and videos.
 //
 // Linking: libmujoco, libOSMesa and libpng only (libmujoco itself links no GL; it dlsym()s GL
 // entry points at mjr_makeContext). Never let libEGL into the process: MuJoCo's loader then
@@ -8,19 +8,14 @@
 // to exit" and exits; the constructor detects libEGL and throws instead. libGL (glvnd) is not
 // needed; it happened to work when tested, but keep it out too.
 
+#include <s4c/sim/image.h>
+
 #include <mujoco/mujoco.h>
 
 #include <string>
 #include <vector>
 
 namespace s4c::sim {
-
-/// An 8-bit RGB image: row-major, top row first, 3 bytes per pixel (size = 3 * width * height).
-struct Image {
-  int width = 0;
-  int height = 0;
-  std::vector<unsigned char> rgb;
-};
 
 /// Renders frames of one model, offscreen, with its own OSMesa context. Not real-time safe
 /// (software rasterisation, allocations); one instance per thread, and the OpenGL context is
@@ -68,10 +63,5 @@ class OffscreenRenderer {
   mjvOption option_;
   mjrContext context_;
 };
-
-/// Writes `image` to `path` as an 8-bit RGB PNG. Throws s4c::Error naming the path if the file
-/// cannot be opened or written, or if the image's size and pixel count disagree. Not real-time
-/// safe.
-void WritePng(const std::string& path, const Image& image);
 
 }  // namespace s4c::sim

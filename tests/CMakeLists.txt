@@ -19,6 +19,8 @@ list(REMOVE_ITEM S4C_TEST_SOURCES ${S4C_CORE_TEST_SOURCES})
 # The libbarrett backend's tests build in their own folder, only with S4C_WITH_LIBBARRETT.
 list(FILTER S4C_TEST_SOURCES EXCLUDE REGEX "/hw/barrett/")
 list(FILTER S4C_CORE_TEST_SOURCES EXCLUDE REGEX "/hw/barrett/")
+# The live viewer's program tests build only with the viewer (below).
+list(FILTER S4C_TEST_SOURCES EXCLUDE REGEX "/viewer/viewer_test\\.cc$")
 set(S4C_CORE_TESTS "")
 foreach(source ${S4C_CORE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -122,3 +124,19 @@ foreach(name bad_input_test yaml_fuzz_test)
     target_link_libraries(${name} PRIVATE s4c_arm)
   endif()
 endforeach()
+
+# The live viewer (viewer/, built when GLFW 3 is found): its window tests run `s4c view` under
+# xvfb-run (label viewer; they skip, saying why, without xvfb-run), and the program must not
+# load OSMesa or EGL beside the window's GLX (viewer/live_viewer.h).
+if(TARGET s4c-view)
+  add_executable(viewer_test viewer/viewer_test.cc)
+  target_link_libraries(viewer_test PRIVATE GTest::gtest_main PNG::PNG s4c_warnings)
+  target_compile_definitions(viewer_test PRIVATE S4C_S4C_BINARY="$<TARGET_FILE:s4c>")
+  add_dependencies(viewer_test s4c s4c-view)
+  gtest_discover_tests(viewer_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS viewer TIMEOUT 300)
+  add_test(NAME Package.ViewerLinksNeitherOsmesaNorEgl
+           COMMAND ${CMAKE_COMMAND} "-DREADELF=${CMAKE_READELF}" "-DPROGRAMS=$<TARGET_FILE:s4c-view>"
+                   "-DFORBIDDEN=OSMesa;EGL"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_needed.cmake)
+  set_tests_properties(Package.ViewerLinksNeitherOsmesaNorEgl PROPERTIES LABELS viewer)
+endif()

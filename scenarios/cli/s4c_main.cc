@@ -33,6 +33,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -42,6 +44,8 @@
 #include <optional>
 #include <sstream>
 #include <utility>
+
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -706,11 +710,34 @@ int ParseFailure(CLI::App& app, const CLI::ParseError& e) {
   return e.get_exit_code();
 }
 
+// `s4c view ARGS`: runs s4c-view ARGS, the viewer program next to this one. It is a program of
+// its own because its window draws through GLX (libGL) and this one renders through OSMesa,
+// which must not share a process (viewer/live_viewer.h). Returns only on failure.
+int ExecViewer(int argc, char** argv) {
+  std::error_code error;
+  const fs::path self = fs::read_symlink("/proc/self/exe", error);
+  const fs::path viewer = (error ? fs::path(argv[0]) : self).parent_path() / "s4c-view";
+  if (!fs::exists(viewer)) {
+    std::fprintf(stderr,
+                 "s4c view: the viewer program %s is not installed; it is built when CMake finds GLFW 3 (Debian: "
+                 "apt-get install libglfw3-dev, then build again; docs/viewer.md)\n",
+                 viewer.c_str());
+    return 2;
+  }
+  std::vector<char*> args{const_cast<char*>(viewer.c_str())};
+  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  execv(viewer.c_str(), args.data());
+  std::fprintf(stderr, "s4c view: cannot run %s: %s\n", viewer.c_str(), std::strerror(errno));
+  return 2;
+}
+
 }  // namespace
 }  // namespace s4c::scenarios
 
 int main(int argc, char** argv) {
   using namespace s4c::scenarios;
+  if (argc >= 2 && std::string(argv[1]) == "view") return ExecViewer(argc, argv);
   CLI::App app{"s4c: sensorless four-channel bilateral teleoperation testbed (Barrett WAMs, MuJoCo)"};
   app.require_subcommand(1);
   app.footer(DataLookupNote());
@@ -918,6 +945,10 @@ int main(int argc, char** argv) {
   soak->add_option("--energy-bound", soak_o.energy_bound, "[J] most energy the two-port may give out")->capture_default_str();
   soak->add_option("--report-every", soak_o.report_every, "[simulated s] between progress lines and memory samples")->capture_default_str();
   soak->add_option("--out", soak_out, "results folder")->capture_default_str();
+
+  // Listed for --help only: main runs the viewer program before parsing (ExecViewer).
+  app.add_subcommand("view", "run a scenario live in a window (s4c-view; `s4c view --help`, docs/viewer.md)")
+      ->prefix_command();
 
   s4c::hw::CheckNumericFlags(app);
   s4c::hw::RefuseEmptyPaths(app);

@@ -1,0 +1,194 @@
+// `s4c view` as a user runs it: screenshots of live runs under a virtual X server (xvfb-run),
+// and the errors of bad input and of a missing display. Label `viewer`; the window tests skip,
+// saying why, where xvfb-run is not installed.
+
+#include <gtest/gtest.h>
+#include <png.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;  // -1: killed by a signal (a crash)
+  std::string output;  // stdout and stderr
+};
+
+Result Shell(const std::string& command) {
+  Result r;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen((command + " 2>&1").c_str(), "r"), &pclose);
+  if (!pipe) return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof(buffer), pipe.get())) r.output += buffer;
+  const int status = pclose(pipe.release());
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  return r;
+}
+
+const std::string kS4c = S4C_S4C_BINARY;
+const std::string kXvfb = "xvfb-run -a -s \"-screen 0 1280x720x24\" ";
+
+bool HaveXvfbRun() { return Shell("command -v xvfb-run").exit_code == 0; }
+
+struct Png {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;
+};
+
+Png ReadPng(const std::string& path) {
+  Png out;
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, path.c_str())) return out;
+  image.format = PNG_FORMAT_RGB;
+  out.rgb.resize(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) return {};
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  return out;
+}
+
+// What a screenshot of a drawn scene has and a blank or failed one has not.
+struct Content {
+  std::size_t colours = 0;   // distinct RGB values
+  double top_share = 1;      // share of the pixels in the most common colour
+};
+
+Content Measure(const Png& png) {
+  std::map<unsigned, std::size_t> counts;
+  for (std::size_t i = 0; i + 2 < png.rgb.size(); i += 3)
+    ++counts[(png.rgb[i] << 16) | (png.rgb[i + 1] << 8) | png.rgb[i + 2]];
+  Content c;
+  c.colours = counts.size();
+  std::size_t top = 0;
+  for (const auto& [colour, n] : counts) top = std::max(top, n);
+  c.top_share = png.rgb.empty() ? 1.0 : static_cast<double>(top) / (png.rgb.size() / 3);
+  return c;
+}
+
+// Share of pixels whose colour differs by more than 30 (of 255) in some channel.
+double Changed(const Png& a, const Png& b) {
+  if (a.rgb.size() != b.rgb.size() || a.rgb.empty()) return 0;
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i + 2 < a.rgb.size(); i += 3) {
+    bool differs = false;
+    for (int k = 0; k < 3; ++k) differs |= std::abs(int(a.rgb[i + k]) - int(b.rgb[i + k])) > 30;
+    changed += differs;
+  }
+  return static_cast<double>(changed) / (a.rgb.size() / 3);
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("s4c_viewer_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+Png Screenshot(const std::string& args, const fs::path& file) {
+  const Result r = Shell(kXvfb + kS4c + " view " + args + " --screenshot " + file.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(file)) << r.output;
+  return ReadPng(file.string());
+}
+
+void ExpectDrawnScene(const Png& png, const std::string& what) {
+  ASSERT_EQ(png.width, 1280) << what;
+  ASSERT_EQ(png.height, 720) << what;
+  const Content c = Measure(png);
+  // A clear window has one colour, an overlay on it a handful; the shaded arms, floor and
+  // skybox thousands.
+  EXPECT_GT(c.colours, 2000u) << what;
+  EXPECT_LT(c.top_share, 0.5) << what << ": mostly one colour";
+}
+
+TEST(Viewer, DoorStudyRunsLiveAndItsScreenshotShowsTheScene) {
+  if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run not found (Debian: apt-get install xvfb xauth): no X server for the window";
+  const fs::path dir = TempDir("door");
+  const Png png = Screenshot("scenarios/door.yaml --exit-after 2", dir / "door.png");
+  ExpectDrawnScene(png, "door");
+  fs::remove_all(dir);
+}
+
+TEST(Viewer, FreeMotionMovesTheArmsBetweenScreenshots) {
+  if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run not found (Debian: apt-get install xvfb xauth): no X server for the window";
+  const fs::path dir = TempDir("free");
+  // The same run at two instants: the operator's torque moves the leader and the follower follows,
+  // so the arms are what changes (the overlay's numbers change too, but cover far less).
+  const Png early = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --exit-after 0.2", dir / "early.png");
+  const Png late = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --exit-after 2.5", dir / "late.png");
+  ExpectDrawnScene(early, "free motion at 0.2 s");
+  ExpectDrawnScene(late, "free motion at 2.5 s");
+  EXPECT_GT(Changed(early, late), 0.01) << "the arms did not move between 0.2 s and 2.5 s";
+  // A paused viewer shows the start and keeps it: the same run paused for one wall second.
+  const Png paused = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --paused --exit-after 1", dir / "paused.png");
+  ExpectDrawnScene(paused, "free motion, paused");
+  fs::remove_all(dir);
+}
+
+TEST(Viewer, HardContactRunsWithTheFreeCamera) {
+  if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run not found (Debian: apt-get install xvfb xauth): no X server for the window";
+  const fs::path dir = TempDir("contact");
+  ExpectDrawnScene(Screenshot("scenarios/hard_contact.yaml --camera free --slow 0.5 --exit-after 0.5", dir / "c.png"),
+                   "hard contact, free camera");
+  fs::remove_all(dir);
+}
+
+// Bad input fails before a window opens: these run without a display, so a message about the
+// display would mean the input was not checked first.
+TEST(Viewer, BadInputIsReportedBeforeAWindowOpens) {
+  Result r = Shell("env -u DISPLAY " + kS4c + " view scenarios/no_such_scenario.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no_such_scenario.yaml"), std::string::npos) << r.output;
+
+  r = Shell("env -u DISPLAY " + kS4c + " view scenarios/door.yaml --controller 5c-XX");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--controller: unknown controller '5c-XX' (expected one of"), std::string::npos) << r.output;
+
+  r = Shell("env -u DISPLAY " + kS4c + " view scenarios/free_motion.yaml --camera ceiling");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--camera: the scene has no camera 'ceiling' (expected one of"), std::string::npos) << r.output;
+
+  r = Shell("env -u DISPLAY " + kS4c + " view scenarios/free_motion.yaml --magnitude 7");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--magnitude: expected 0.."), std::string::npos) << r.output;
+
+  r = Shell("env -u DISPLAY " + kS4c + " view scenarios/door.yaml --trial 1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("is a door study"), std::string::npos) << r.output;
+
+  r = Shell("env -u DISPLAY " + kS4c + " view scenarios/door.yaml --slow 2");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--slow: expected 1/16 <= F <= 1"), std::string::npos) << r.output;
+
+  r = Shell("env -u DISPLAY " + kS4c + " view scenarios/door.yaml --screenshot x.png");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--screenshot: needs --exit-after"), std::string::npos) << r.output;
+}
+
+TEST(Viewer, NoDisplayIsAClearErrorNotACrash) {
+  const Result r = Shell("env -u DISPLAY -u WAYLAND_DISPLAY " + kS4c + " view scenarios/free_motion.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("cannot open a window"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("DISPLAY is not set"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("xvfb-run"), std::string::npos) << r.output;
+}
+
+TEST(Viewer, HelpListsTheControls) {
+  const Result r = Shell(kS4c + " view --help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* s : {"--controller", "--screenshot", "--exit-after", "space", "pause", "contact forces", "restart"})
+    EXPECT_NE(r.output.find(s), std::string::npos) << s << " missing from:\n" << r.output;
+}
+
+}  // namespace

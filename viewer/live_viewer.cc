@@ -74,7 +74,7 @@ LiveViewer::LiveViewer(const ViewerOptions& options)
   glfwSetErrorCallback(OnGlfwError);
   if (!glfwInit()) {
     const char* display = std::getenv("DISPLAY");
-    throw Error("s4c view: cannot open a window: " + g_glfw_error + " (DISPLAY is " +
+    throw Error("cannot open a window: " + g_glfw_error + " (DISPLAY is " +
                 (display ? "'" + std::string(display) + "'" : std::string("not set")) +
                 "); run it on a desktop, over `ssh -X`, or under `xvfb-run -a -s \"-screen 0 1280x720x24\"` for "
                 "screenshots (docs/viewer.md)");
@@ -84,7 +84,7 @@ LiveViewer::LiveViewer(const ViewerOptions& options)
   window_ = glfwCreateWindow(options_.width, options_.height, options_.title.c_str(), nullptr, nullptr);
   if (window_ == nullptr) {
     glfwTerminate();
-    throw Error("s4c view: cannot create a " + std::to_string(options_.width) + "x" +
+    throw Error("cannot create a " + std::to_string(options_.width) + "x" +
                 std::to_string(options_.height) + " OpenGL window: " + g_glfw_error);
   }
   glfwMakeContextCurrent(window_);
@@ -137,7 +137,7 @@ void LiveViewer::Attach(const mjModel* model) {
   if (model_ == nullptr) mjv_defaultFreeCamera(model, &camera_);
   model_ = model;
   mjv_makeScene(model, &scene_, 2000);
-  mjr_makeContext(model, &context_, mjFONTSCALE_150);
+  mjr_makeContext(model, &context_, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_WINDOW, &context_);
   attached_ = true;
   SelectCamera(preset_);
@@ -188,10 +188,12 @@ bool LiveViewer::AfterCycle(const sim::World& world, const scenarios::CycleInfo&
   for (;;) {
     double now = Now();
     if (now >= next_frame_) {
+      const double start = now;
       Frame(world, info, false);
       now = Now();
-      // At least a frame period for the simulation between frames, however long drawing took.
-      next_frame_ = now + frame_period_;
+      // Drawing gets at most a third of the wall clock: where it is slow (software GL, a remote
+      // display) the frame rate drops rather than the simulation's pace.
+      next_frame_ = now + std::max(frame_period_, 2.0 * (now - start));
     }
     if (glfwWindowShouldClose(window_)) ending_ = Ending::kQuit;
     if (ending_ != Ending::kNone) return false;
@@ -253,7 +255,7 @@ void LiveViewer::AddHandMarker(const scenarios::CycleInfo& info) {
     pos[r] = target.x(r);
     for (int c = 0; c < 3; ++c) mat[3 * r + c] = target.R(r, c);
   }
-  const mjtNum size[3] = {0.025, 0.025, 0.025};
+  const mjtNum size[3] = {0.03, 0.03, 0.03};  // [m]
   const float rgba[4] = {1.0f, 0.55f, 0.0f, 0.6f};
   if (scene_.ngeom >= scene_.maxgeom) return;
   mjvGeom* g = scene_.geoms + scene_.ngeom++;

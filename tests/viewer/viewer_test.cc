@@ -76,16 +76,18 @@ Content Measure(const Png& png) {
   return c;
 }
 
-// Share of pixels whose colour differs by more than 30 (of 255) in some channel.
-double Changed(const Png& a, const Png& b) {
-  if (a.rgb.size() != b.rgb.size() || a.rgb.empty()) return 0;
+// Share of the pixels below row `from` (under the overlay's text, whose numbers change too)
+// whose colour differs by more than 30 (of 255) in some channel.
+double Changed(const Png& a, const Png& b, int from) {
+  if (a.rgb.size() != b.rgb.size() || a.rgb.empty() || from >= a.height) return 0;
   std::size_t changed = 0;
-  for (std::size_t i = 0; i + 2 < a.rgb.size(); i += 3) {
+  const std::size_t begin = static_cast<std::size_t>(from) * a.width * 3;
+  for (std::size_t i = begin; i + 2 < a.rgb.size(); i += 3) {
     bool differs = false;
     for (int k = 0; k < 3; ++k) differs |= std::abs(int(a.rgb[i + k]) - int(b.rgb[i + k])) > 30;
     changed += differs;
   }
-  return static_cast<double>(changed) / (a.rgb.size() / 3);
+  return static_cast<double>(changed) / ((a.rgb.size() - begin) / 3);
 }
 
 fs::path TempDir(const std::string& name) {
@@ -106,9 +108,10 @@ void ExpectDrawnScene(const Png& png, const std::string& what) {
   ASSERT_EQ(png.width, 1280) << what;
   ASSERT_EQ(png.height, 720) << what;
   const Content c = Measure(png);
-  // A clear window has one colour, an overlay on it a handful; the shaded arms, floor and
-  // skybox thousands.
-  EXPECT_GT(c.colours, 2000u) << what;
+  std::printf("%s: %zu colours, the most common on %.1f%% of the pixels\n", what.c_str(), c.colours, 100 * c.top_share);
+  // A cleared window has one colour, the overlay's anti-aliased text on it some hundred; the
+  // shaded arms, floor and sky well over a thousand (1500 to 3400 in the screenshots here).
+  EXPECT_GT(c.colours, 1000u) << what;
   EXPECT_LT(c.top_share, 0.5) << what << ": mostly one colour";
 }
 
@@ -124,12 +127,14 @@ TEST(Viewer, FreeMotionMovesTheArmsBetweenScreenshots) {
   if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run not found (Debian: apt-get install xvfb xauth): no X server for the window";
   const fs::path dir = TempDir("free");
   // The same run at two instants: the operator's torque moves the leader and the follower follows,
-  // so the arms are what changes (the overlay's numbers change too, but cover far less).
-  const Png early = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --exit-after 0.2", dir / "early.png");
-  const Png late = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --exit-after 2.5", dir / "late.png");
+  // so below the overlay (its top 200 rows) the arms are what changes.
+  const Png early = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --camera leader_closeup --exit-after 0.2", dir / "early.png");
+  const Png late = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --camera leader_closeup --exit-after 2.5", dir / "late.png");
   ExpectDrawnScene(early, "free motion at 0.2 s");
   ExpectDrawnScene(late, "free motion at 2.5 s");
-  EXPECT_GT(Changed(early, late), 0.01) << "the arms did not move between 0.2 s and 2.5 s";
+  const double changed = Changed(early, late, 200);
+  std::printf("free motion: %.1f%% of the pixels changed between 0.2 s and 2.5 s\n", 100 * changed);
+  EXPECT_GT(changed, 0.01) << "the arms did not move between 0.2 s and 2.5 s";
   // A paused viewer shows the start and keeps it: the same run paused for one wall second.
   const Png paused = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --paused --exit-after 1", dir / "paused.png");
   ExpectDrawnScene(paused, "free motion, paused");

@@ -97,10 +97,13 @@ fs::path TempDir(const std::string& name) {
   return dir;
 }
 
-Png Screenshot(const std::string& args, const fs::path& file) {
+// Runs `s4c view ARGS --screenshot FILE` under xvfb-run; `at` is the simulated time the viewer
+// must say it took the screenshot at ("t = 2.000 s").
+Png Screenshot(const std::string& args, const fs::path& file, const std::string& at) {
   const Result r = Shell(kXvfb + kS4c + " view " + args + " --screenshot " + file.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(file)) << r.output;
+  EXPECT_NE(r.output.find("wrote " + file.string() + " (1280x720, " + at + ")"), std::string::npos) << r.output;
   return ReadPng(file.string());
 }
 
@@ -118,7 +121,7 @@ void ExpectDrawnScene(const Png& png, const std::string& what) {
 TEST(Viewer, DoorStudyRunsLiveAndItsScreenshotShowsTheScene) {
   if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run not found (Debian: apt-get install xvfb xauth): no X server for the window";
   const fs::path dir = TempDir("door");
-  const Png png = Screenshot("scenarios/door.yaml --exit-after 2", dir / "door.png");
+  const Png png = Screenshot("scenarios/door.yaml --exit-after 2", dir / "door.png", "t = 2.000 s");
   ExpectDrawnScene(png, "door");
   fs::remove_all(dir);
 }
@@ -128,15 +131,16 @@ TEST(Viewer, FreeMotionMovesTheArmsBetweenScreenshots) {
   const fs::path dir = TempDir("free");
   // The same run at two instants: the operator's torque moves the leader and the follower follows,
   // so below the overlay (its top 200 rows) the arms are what changes.
-  const Png early = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --camera leader_closeup --exit-after 0.2", dir / "early.png");
-  const Png late = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --camera leader_closeup --exit-after 2.5", dir / "late.png");
+  const Png early = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --camera leader_closeup --exit-after 0.2", dir / "early.png", "t = 0.200 s");
+  const Png late = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --camera leader_closeup --exit-after 2.5", dir / "late.png", "t = 2.500 s");
   ExpectDrawnScene(early, "free motion at 0.2 s");
   ExpectDrawnScene(late, "free motion at 2.5 s");
   const double changed = Changed(early, late, 200);
   std::printf("free motion: %.1f%% of the pixels changed between 0.2 s and 2.5 s\n", 100 * changed);
   EXPECT_GT(changed, 0.01) << "the arms did not move between 0.2 s and 2.5 s";
-  // A paused viewer shows the start and keeps it: the same run paused for one wall second.
-  const Png paused = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --paused --exit-after 1", dir / "paused.png");
+  // A paused viewer holds the run after its first cycle: one wall second later it is still there.
+  const Png paused = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --paused --exit-after 1", dir / "paused.png",
+                                "t = 0.002 s");
   ExpectDrawnScene(paused, "free motion, paused");
   fs::remove_all(dir);
 }
@@ -144,7 +148,7 @@ TEST(Viewer, FreeMotionMovesTheArmsBetweenScreenshots) {
 TEST(Viewer, HardContactRunsWithTheFreeCamera) {
   if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run not found (Debian: apt-get install xvfb xauth): no X server for the window";
   const fs::path dir = TempDir("contact");
-  ExpectDrawnScene(Screenshot("scenarios/hard_contact.yaml --camera free --slow 0.5 --exit-after 0.5", dir / "c.png"),
+  ExpectDrawnScene(Screenshot("scenarios/hard_contact.yaml --camera free --slow 0.5 --exit-after 0.5", dir / "c.png", "t = 0.500 s"),
                    "hard contact, free camera");
   fs::remove_all(dir);
 }
@@ -187,6 +191,18 @@ TEST(Viewer, NoDisplayIsAClearErrorNotACrash) {
   EXPECT_NE(r.output.find("cannot open a window"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("DISPLAY is not set"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("xvfb-run"), std::string::npos) << r.output;
+}
+
+// An s4c without s4c-view beside it (a build without GLFW) says what to install.
+TEST(Viewer, WithoutTheViewerProgramSaysHowToGetIt) {
+  const fs::path dir = TempDir("alone");
+  fs::copy_file(kS4c, dir / "s4c");
+  const Result r = Shell((dir / "s4c").string() + " view scenarios/door.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("s4c view: the viewer program " + (dir / "s4c-view").string() + " is not installed"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("libglfw3-dev"), std::string::npos) << r.output;
+  fs::remove_all(dir);
 }
 
 TEST(Viewer, HelpListsTheControls) {

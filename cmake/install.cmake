@@ -4,7 +4,7 @@
 #   target_link_libraries(my_program PRIVATE s4c::core s4c::urdf s4c::io)
 # works against `cmake --install build --prefix P` (with CMAKE_PREFIX_PATH=P). Installed
 # layout:
-#   bin/s4c
+#   bin/s4c, bin/s4c-view (the live viewer, when built: viewer/CMakeLists.txt installs it)
 #   lib/libs4c_*.a, lib/cmake/s4c/{s4cConfig,s4cConfigVersion,s4cTargets}.cmake
 #   include/s4c/{controller,sim,scenarios,hw}/...h
 #   share/s4c/{models,scenarios,scripts}/   (found by the programs relative to bin/)

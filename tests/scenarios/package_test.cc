@@ -146,6 +146,12 @@ TEST(Package, TheInstalledProgramRunsOutsideTheCheckout) {
   ASSERT_EQ(render.code, 0) << render.out;
   EXPECT_TRUE(fs::exists(dir / "x.png"));
   ExpectEvaluationOfTheVariant(s4c, dir);
+  // A build with the live viewer installs it next to s4c, where `s4c view` runs it from.
+  if (fs::exists(kBuild / "bin" / "s4c-view")) {
+    const Result view = Sh(s4c + " view --help");
+    EXPECT_EQ(view.code, 0) << view.out;
+    EXPECT_NE(view.out.find("pause / resume"), std::string::npos) << view.out;
+  }
   fs::remove_all(dir);
 }
 

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 
 namespace s4c::viewer {
 namespace {
@@ -55,18 +56,32 @@ void CheckNoOffscreenGl() {
                 "(GLX). The viewer must link neither OSMesa nor EGL (viewer/CMakeLists.txt)");
 }
 
+// The keys and what they do: printed by ControlsText and drawn by `h` (mjr_overlay draws at
+// most some 500 characters a column, so the actions are short).
+constexpr std::pair<const char*, const char*> kControls[] = {
+    {"space", "pause / resume"},
+    {"right, .", "one 2 ms step (while paused)"},
+    {"[  ]", "slow motion: halve / double (1/16x .. 1x)"},
+    {"c, Tab", "next camera (shift+Tab: back)"},
+    {"1 .. 9", "camera preset by number"},
+    {"mouse", "free camera: left rotate, right move, wheel zoom"},
+    {"shift+mouse", "the same in the horizontal plane"},
+    {"p  f", "contact points / contact forces"},
+    {"r", "restart the run"},
+    {"h", "this help"},
+    {"Esc, q", "quit"},
+};
+
 std::string ControlsText() {
-  return "controls:\n"
-         "  space          pause / resume\n"
-         "  right, .       one 2 ms step (while paused)\n"
-         "  [  ]           slow motion: halve / double the speed (1/16x .. 1x, real time at most)\n"
-         "  c, Tab         next camera (shift+Tab: previous); 1..9 camera preset by number\n"
-         "  mouse          free camera: left drag rotate, right drag move, middle drag or wheel zoom,\n"
-         "                 shift for the horizontal plane (dragging on a fixed camera switches to it)\n"
-         "  p  f           contact points / contact forces on or off\n"
-         "  r              restart the run\n"
-         "  h              this help (also in the window)\n"
-         "  Esc, q         quit\n";
+  std::string text = "controls:\n";
+  char b[128];
+  for (const auto& [keys, action] : kControls) {
+    std::snprintf(b, sizeof(b), "  %-13s %s\n", keys, action);
+    text += b;
+  }
+  return text +
+         "  (the camera presets are the scene's named cameras, then the free camera; dragging on a\n"
+         "  fixed camera switches to the free one; a middle drag zooms too)\n";
 }
 
 LiveViewer::LiveViewer(const ViewerOptions& options)
@@ -313,8 +328,12 @@ void LiveViewer::Overlay(const scenarios::CycleInfo& info, const mjrRect& viewpo
   line("state", state);
   if (!titles.empty()) titles.pop_back(), values.pop_back();
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, titles.c_str(), values.c_str(), &context_);
-  if (show_help_) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, viewport, ControlsText().c_str(), nullptr, &context_);
-  else mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, viewport, "h: help", nullptr, &context_);
+  if (show_help_) {
+    std::string keys, actions;
+    for (const auto& [k, a] : kControls) keys += std::string(k) + "\n", actions += std::string(a) + "\n";
+    keys.pop_back(), actions.pop_back();
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, viewport, keys.c_str(), actions.c_str(), &context_);
+  } else mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, viewport, "h: help", nullptr, &context_);
 }
 
 static LiveViewer* Self(GLFWwindow* w) { return static_cast<LiveViewer*>(glfwGetWindowUserPointer(w)); }

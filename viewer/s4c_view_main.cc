@@ -94,6 +94,13 @@ void CheckRange(const std::optional<int>& value, int count, const char* flag, co
                       std::to_string(*value));
 }
 
+bool Restarting(const LiveViewer& viewer) {
+  if (viewer.ending() != Ending::kRestart) return false;
+  std::printf("s4c view: restart\n");
+  std::fflush(stdout);
+  return true;
+}
+
 int Run(const Args& a) {
   CheckNoOffscreenGl();
   if (!(a.slow >= kSlowest && a.slow <= kFastest))
@@ -130,7 +137,7 @@ int Run(const Args& a) {
     do {
       viewer.BeginRun();
       scenarios::RunTrial(c, controller, m, t, "", &viewer);
-    } while (viewer.ending() == Ending::kRestart);
+    } while (Restarting(viewer));
     return 0;
   }
 
@@ -150,7 +157,7 @@ int Run(const Args& a) {
   do {
     viewer.BeginRun();
     scenarios::RunDoorTrial(c, controller, {}, {}, false, &viewer);
-  } while (viewer.ending() == Ending::kRestart);
+  } while (Restarting(viewer));
   return 0;
 }
 

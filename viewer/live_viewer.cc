@@ -208,7 +208,8 @@ bool LiveViewer::AfterCycle(const sim::World& world, const scenarios::CycleInfo&
       now = Now();
       // Drawing gets at most a third of the wall clock: where it is slow (software GL, a remote
       // display) the frame rate drops rather than the simulation's pace.
-      next_frame_ = now + std::max(frame_period_, 2.0 * (now - start));
+      draw_ = now - start;
+      next_frame_ = now + std::max(frame_period_, 2.0 * draw_);
     }
     if (glfwWindowShouldClose(window_)) ending_ = Ending::kQuit;
     if (ending_ != Ending::kNone) return false;
@@ -225,9 +226,13 @@ bool LiveViewer::AfterCycle(const sim::World& world, const scenarios::CycleInfo&
       glfwWaitEventsTimeout(std::max(0.0, next_frame_ - now));
       continue;
     }
-    const double due = pacer_.Due(sim_t_);
+    // The run may be up to a frame ahead of the wall clock (nobody sees it between frames): the
+    // process then sleeps about once a frame rather than once a cycle, and a loaded machine,
+    // slow to wake a sleeper, delays it less often.
+    const double due = pacer_.Due(sim_t_) - frame_period_;
     if (now >= due) {
-      pacer_.CatchUp(now, sim_t_);
+      // The run makes up for the time a frame took to draw; lagging further, it cannot keep up.
+      pacer_.CatchUp(now, sim_t_, draw_);
       return true;
     }
     glfwWaitEventsTimeout(std::min(due, next_frame_) - now);

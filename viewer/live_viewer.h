@@ -89,6 +89,7 @@ class LiveViewer final : public scenarios::CycleObserver {
   RateMeter meter_;
   double frame_period_ = 1.0 / 60.0;
   double next_frame_ = 0;
+  double draw_ = 0;            // how long the last frame took to draw [s]
   double opened_ = 0;          // wall time the window opened
   double sim_t_ = 0;           // simulated time at the end of the last cycle
   double period_ = 0.002;

@@ -42,9 +42,11 @@ class Pacer {
   double Due(double sim) const { return wall0_ + (sim - sim0_) / slow_; }
 
   /// After a cycle that ended at simulated time `sim`, at wall time `wall`: whether the run is
-  /// more than kMaxLag behind its schedule; if so, re-anchors at (wall, sim) and remembers when.
-  bool CatchUp(double wall, double sim) {
-    if (wall - Due(sim) <= kMaxLag) return false;
+  /// more than kMaxLag + `pause` behind its schedule, where `pause` [s] is how long the run was
+  /// held up by something it makes up for (drawing a frame); if so, re-anchors at (wall, sim)
+  /// and remembers when.
+  bool CatchUp(double wall, double sim, double pause = 0) {
+    if (wall - Due(sim) <= kMaxLag + pause) return false;
     Anchor(wall, sim);
     last_lag_ = wall;
     lagged_ = true;

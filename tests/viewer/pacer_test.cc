@@ -37,6 +37,15 @@ TEST(Pacer, ARunThatFallsBehindIsReanchoredAndSaysSo) {
   EXPECT_FALSE(p.Behind(0.5 + Pacer::kBehindShown + 0.01));
 }
 
+TEST(Pacer, TheTimeAFrameTookToDrawIsMadeUpNotCountedAsLag) {
+  Pacer p(1.0);
+  p.Anchor(0.0, 0.0);
+  // A frame took 0.3 s to draw: 0.35 s late is within what the run makes up for.
+  EXPECT_FALSE(p.CatchUp(0.352, 0.002, 0.3));
+  EXPECT_DOUBLE_EQ(p.Due(0.004), 0.004);  // the schedule stands: the run catches up
+  EXPECT_TRUE(p.CatchUp(0.452, 0.002, 0.3));
+}
+
 TEST(RateMeter, MeasuresSimulatedOverWallSecondsInItsWindow) {
   RateMeter m(1.0);
   EXPECT_LT(m.Factor(), 0);

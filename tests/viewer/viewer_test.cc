@@ -132,14 +132,14 @@ TEST(Viewer, FreeMotionMovesTheArmsBetweenScreenshots) {
   // The same run at two instants: the operator's torque moves the leader and the follower follows,
   // so below the overlay (its top 200 rows) the arms are what changes.
   const Png early = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --camera leader_closeup --exit-after 0.2", dir / "early.png", "t = 0.200 s");
-  const Png late = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --camera leader_closeup --exit-after 2.5", dir / "late.png", "t = 2.500 s");
+  const Png late = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --camera leader_closeup --exit-after 1.2", dir / "late.png", "t = 1.200 s");
   ExpectDrawnScene(early, "free motion at 0.2 s");
-  ExpectDrawnScene(late, "free motion at 2.5 s");
+  ExpectDrawnScene(late, "free motion at 1.2 s");
   const double changed = Changed(early, late, 200);
-  std::printf("free motion: %.1f%% of the pixels changed between 0.2 s and 2.5 s\n", 100 * changed);
-  EXPECT_GT(changed, 0.01) << "the arms did not move between 0.2 s and 2.5 s";
-  // A paused viewer holds the run after its first cycle: one wall second later it is still there.
-  const Png paused = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --paused --exit-after 1", dir / "paused.png",
+  std::printf("free motion: %.1f%% of the pixels changed between 0.2 s and 1.2 s\n", 100 * changed);
+  EXPECT_GT(changed, 0.01) << "the arms did not move between 0.2 s and 1.2 s";
+  // A paused viewer holds the run after its first cycle: half a wall second later it is still there.
+  const Png paused = Screenshot("scenarios/free_motion.yaml --controller 4c-DC --paused --exit-after 0.5", dir / "paused.png",
                                 "t = 0.002 s");
   ExpectDrawnScene(paused, "free motion, paused");
   fs::remove_all(dir);

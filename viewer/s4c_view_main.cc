@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -101,8 +102,17 @@ bool Restarting(const LiveViewer& viewer) {
   return true;
 }
 
+// MuJoCo's own handler of a fatal error (mju_error: e.g. a window's GL context that lacks what
+// mjr_makeContext needs) prints the error and waits for Enter; the viewer says what failed and
+// exits instead.
+void OnMujocoError(const char* message) {
+  std::fprintf(stderr, "s4c view: error: MuJoCo: %s\n", message);
+  std::exit(2);
+}
+
 int Run(const Args& a) {
   CheckNoOffscreenGl();
+  mju_user_error = OnMujocoError;
   if (!(a.slow >= kSlowest && a.slow <= kFastest))
     throw ConfigError("--slow: expected 1/16 <= F <= 1 (real time is the fastest), found " + std::to_string(a.slow));
   if (!a.screenshot.empty() && a.exit_after < 0)

@@ -193,6 +193,15 @@ TEST(Viewer, NoDisplayIsAClearErrorNotACrash) {
   EXPECT_NE(r.output.find("xvfb-run"), std::string::npos) << r.output;
 }
 
+// A display whose OpenGL is too old for MuJoCo (Mesa told to claim 1.1; Xvfb's GL is Mesa's):
+// MuJoCo's fatal error is reported and the viewer exits, instead of MuJoCo's "Press Enter".
+TEST(Viewer, AnOpenGlTooOldForMujocoIsAClearError) {
+  if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run not found (Debian: apt-get install xvfb xauth): no X server for the window";
+  const Result r = Shell("MESA_GL_VERSION_OVERRIDE=1.1 " + kXvfb + kS4c + " view scenarios/free_motion.yaml < /dev/null");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("s4c view: error: MuJoCo: OpenGL version 1.5 or higher required"), std::string::npos) << r.output;
+}
+
 // An s4c without s4c-view beside it (a build without GLFW) says what to install.
 TEST(Viewer, WithoutTheViewerProgramSaysHowToGetIt) {
   const fs::path dir = TempDir("alone");

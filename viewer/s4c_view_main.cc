@@ -32,7 +32,8 @@ struct Args {
   std::string controller, camera, screenshot;
   std::optional<int> magnitude, trial;
   std::optional<double> duration;
-  double slow = 1.0, exit_after = -1;
+  std::string slow = "1";
+  std::optional<double> exit_after;
   bool paused = false;
 };
 
@@ -89,6 +90,25 @@ std::string ResolveCamera(const std::string& given, const std::string& file_came
                     camera + "' (expected one of " + Join(cameras) + ", or free)");
 }
 
+// "0.25" or "1/4".
+double ParseSlow(const std::string& text) {
+  const auto number = [&](const std::string& part) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size())
+      throw ConfigError("--slow: expected a number or a fraction such as 1/4, found '" + text + "'");
+    return v;
+  };
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return number(text);
+  return number(text.substr(0, slash)) / number(text.substr(slash + 1));
+}
+
 void CheckRange(const std::optional<int>& value, int count, const char* flag, const std::string& what) {
   if (value && (*value < 0 || *value >= count))
     throw ConfigError(std::string(flag) + ": expected 0.." + std::to_string(count - 1) + " (" + what + "), found " +
@@ -113,17 +133,20 @@ void OnMujocoError(const char* message) {
 int Run(const Args& a) {
   CheckNoOffscreenGl();
   mju_user_error = OnMujocoError;
-  if (!(a.slow >= kSlowest && a.slow <= kFastest))
-    throw ConfigError("--slow: expected 1/16 <= F <= 1 (real time is the fastest), found " + std::to_string(a.slow));
-  if (!a.screenshot.empty() && a.exit_after < 0)
+  const double slow = ParseSlow(a.slow);
+  if (!(slow >= kSlowest && slow <= kFastest))
+    throw ConfigError("--slow: expected 1/16 <= F <= 1 (real time is the fastest), found " + a.slow);
+  if (a.exit_after && !(*a.exit_after >= 0))
+    throw ConfigError("--exit-after: expected S >= 0 s, found " + std::to_string(*a.exit_after));
+  if (!a.screenshot.empty() && !a.exit_after)
     throw ConfigError("--screenshot: needs --exit-after S (when to take it)");
   if (a.duration && !(*a.duration > 0)) throw ConfigError("--duration: expected > 0 s, found " + std::to_string(*a.duration));
   const std::string path = scenarios::ModelPath(a.file);
   ViewerOptions o;
-  o.slow = a.slow;
+  o.slow = slow;
   o.paused = a.paused;
   o.screenshot = a.screenshot;
-  o.exit_after = a.exit_after;
+  o.exit_after = a.exit_after.value_or(-1);
   o.title = "s4c view: " + a.file;
 
   if (IsExperimentFile(path)) {
@@ -188,7 +211,7 @@ int main(int argc, char** argv) {
   app.add_option("--trial", a.trial, "free motion / hard contact: trial index, from 0 (default 0)");
   app.add_option("--duration", a.duration, "simulated seconds (default: the file's duration)");
   app.add_option("--camera", a.camera, "a camera of the scene, or free (default: the file's camera)");
-  app.add_option("--slow", a.slow, "slow-motion factor, 1/16 .. 1 (1: real time)")->capture_default_str();
+  app.add_option("--slow", a.slow, "slow-motion factor, 1/16 .. 1, as 0.25 or 1/4 (1: real time)")->capture_default_str();
   app.add_flag("--paused", a.paused, "start paused (space resumes)");
   app.add_option("--screenshot", a.screenshot, "write a PNG of the window when --exit-after is reached, and exit");
   app.add_option("--exit-after", a.exit_after,

@@ -148,7 +148,7 @@ TEST(Viewer, FreeMotionMovesTheArmsBetweenScreenshots) {
 TEST(Viewer, HardContactRunsWithTheFreeCamera) {
   if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run not found (Debian: apt-get install xvfb xauth): no X server for the window";
   const fs::path dir = TempDir("contact");
-  ExpectDrawnScene(Screenshot("scenarios/hard_contact.yaml --camera free --slow 0.5 --exit-after 0.5", dir / "c.png", "t = 0.500 s"),
+  ExpectDrawnScene(Screenshot("scenarios/hard_contact.yaml --camera free --slow 1/2 --exit-after 0.5", dir / "c.png", "t = 0.500 s"),
                    "hard contact, free camera");
   fs::remove_all(dir);
 }
@@ -179,6 +179,16 @@ TEST(Viewer, BadInputIsReportedBeforeAWindowOpens) {
   r = Shell("env -u DISPLAY " + kS4c + " view scenarios/door.yaml --slow 2");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--slow: expected 1/16 <= F <= 1"), std::string::npos) << r.output;
+
+  r = Shell("env -u DISPLAY " + kS4c + " view scenarios/door.yaml --slow 1/32");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--slow: expected 1/16 <= F <= 1 (real time is the fastest), found 1/32"), std::string::npos)
+      << r.output;
+
+  r = Shell("env -u DISPLAY " + kS4c + " view scenarios/door.yaml --slow quarter");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--slow: expected a number or a fraction such as 1/4, found 'quarter'"), std::string::npos)
+      << r.output;
 
   r = Shell("env -u DISPLAY " + kS4c + " view scenarios/door.yaml --screenshot x.png");
   EXPECT_EQ(r.exit_code, 2) << r.output;

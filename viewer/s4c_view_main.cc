@@ -8,6 +8,7 @@
 #include <s4c/scenarios/data_paths.h>
 #include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/experiments.h>
+#include <s4c/scenarios/format.h>
 #include <s4c/sim/world.h>
 #include <s4c/viewer/live_viewer.h>
 
@@ -137,10 +138,10 @@ int Run(const Args& a) {
   if (!(slow >= kSlowest && slow <= kFastest))
     throw ConfigError("--slow: expected 1/16 <= F <= 1 (real time is the fastest), found " + a.slow);
   if (a.exit_after && !(*a.exit_after >= 0))
-    throw ConfigError("--exit-after: expected S >= 0 s, found " + std::to_string(*a.exit_after));
+    throw ConfigError("--exit-after: expected S >= 0 s, found " + scenarios::Num(*a.exit_after));
   if (!a.screenshot.empty() && !a.exit_after)
     throw ConfigError("--screenshot: needs --exit-after S (when to take it)");
-  if (a.duration && !(*a.duration > 0)) throw ConfigError("--duration: expected > 0 s, found " + std::to_string(*a.duration));
+  if (a.duration && !(*a.duration > 0)) throw ConfigError("--duration: expected > 0 s, found " + scenarios::Num(*a.duration));
   const std::string path = scenarios::ModelPath(a.file);
   ViewerOptions o;
   o.slow = slow;

@@ -15,6 +15,8 @@ add_library(s4c_scenarios
   scoring.cc
   format.cc
   progress.cc
+  jobs.cc
+  shard.cc
   claims.cc
   evaluation.cc
   door_config.cc

@@ -210,7 +210,7 @@ std::vector<ExperimentConfig> PrepareDelaySweep(const DelaySweepOptions& o, Door
 }
 
 DelaySweepResult RunDelaySweep(const DelaySweepOptions& o, const std::string& out,
-                               const std::function<void(int, int, const std::string&)>& progress) {
+                               const std::function<void(int, int, const std::string&)>& progress, const Parallel& parallel) {
   DelaySweepResult r;
   r.options = o;
   r.experiments = PrepareDelaySweep(o, &r.door);
@@ -218,63 +218,79 @@ DelaySweepResult RunDelaySweep(const DelaySweepOptions& o, const std::string& ou
   // An output folder that cannot be made is refused before the runs, not after them.
   if (!out.empty()) fs::create_directories(out);
   const auto start = std::chrono::steady_clock::now();
-  const int total = static_cast<int>(r.experiments.size() * o.controllers.size() * o.passivity.size() *
-                                         r.options.delays_ms.size() * static_cast<size_t>(o.trials) +
-                                     (o.door ? o.controllers.size() * o.passivity.size() * kDoorDelaysMs.size() : 0));
-  int done = 0;
-  for (const ExperimentConfig& base : r.experiments) {
-    const double period = LoadScene(ModelPath(base.scene)).control_period;
-    const fs::path dir = fs::path(out) / "trials" / base.name;
-    if (o.logs && !out.empty()) fs::create_directories(dir);
+  // The jobs, in the order of metrics.json: experiment, controller, passivity off/on, delay,
+  // trial; then the door study's runs. experiment -1: the door.
+  struct Job {
+    int experiment;
+    std::string controller;
+    bool pc;
+    double delay;
+    int trial;
+    std::string name;
+  };
+  std::vector<Job> jobs;
+  std::vector<double> periods;
+  for (size_t x = 0; x < r.experiments.size(); ++x) {
+    const ExperimentConfig& base = r.experiments[x];
+    periods.push_back(LoadScene(ModelPath(base.scene)).control_period);
+    if (o.logs && !out.empty()) fs::create_directories(fs::path(out) / "trials" / base.name);
     for (const auto& c : o.controllers)
       for (const bool pc : o.passivity)
         for (const double d : r.options.delays_ms)
-          for (int t = 0; t < o.trials; ++t) {
-            DelayRun run;
-            run.experiment = base.name;
-            run.point = {d, o.jitter_ms, o.loss, pc};
-            ExperimentConfig e = base;
-            ApplyDelayPoint(run.point, period, &e.bilateral);
-            const TrialLog log = RunTrial(e, c, o.magnitude, t);
-            run.metrics = Score(e, log);
-            run.metrics.controller = c;
-            run.metrics.magnitude = o.magnitude;
-            run.metrics.trial = t;
-            run.stable = run.metrics.stable();
-            run.max_separation = run.metrics.max_position_error;
-            run.fault = Summary(log.first_fault, log.fault_description);
-            const std::string label = base.name + "/" + c + " PC " + OnOff(pc) + " " + Ms(d) + " t" + std::to_string(t);
-            if (o.logs && !out.empty()) {
-              const std::string name = c + "_pc" + OnOff(pc) + "_" + FormatNumber(d) + "ms_m" + std::to_string(o.magnitude) + "_t" +
-                                       std::to_string(t) + ".csv";
-              log.WriteCsv((dir / name).string());
-              run.csv = (fs::path("trials") / base.name / name).string();
-            }
-            r.runs.push_back(std::move(run));
-            if (progress) progress(++done, total, label + (r.runs.back().stable ? "" : ": unstable"));
-          }
+          for (int t = 0; t < o.trials; ++t)
+            jobs.push_back({static_cast<int>(x), c, pc, d, t, base.name + "/" + c + " PC " + OnOff(pc) + " " + Ms(d) + " t" + std::to_string(t)});
   }
-  if (o.door) {
-    const double period = LoadScene(ModelPath(r.door.scene)).control_period;
+  const double door_period = o.door ? LoadScene(ModelPath(r.door.scene)).control_period : 0.0;
+  if (o.door)
     for (const auto& c : o.controllers)
       for (const bool pc : o.passivity)
-        for (const double d : kDoorDelaysMs) {
-          DelayRun run;
-          run.experiment = "door";
-          run.door_run = true;
-          run.point = {d, o.jitter_ms, o.loss, pc};
-          DoorStudyConfig config = r.door;
-          ApplyDelayPoint(run.point, period, &config.settings.bilateral);
-          // As `s4c door` runs it: the whole plan, no renders.
-          const DoorLog log = RunDoorTrial(config, c);
-          run.door = ScoreDoor(config, log);
-          run.stable = DoorRunStable(log, &run.max_separation);
-          run.fault = Summary(log.first_fault, log.fault_description);
-          r.runs.push_back(std::move(run));
-          if (progress)
-            progress(++done, total, "door/" + c + " PC " + OnOff(pc) + " " + Ms(d) + (r.runs.back().stable ? "" : ": unstable"));
-        }
-  }
+        for (const double d : kDoorDelaysMs) jobs.push_back({-1, c, pc, d, 0, "door/" + c + " PC " + OnOff(pc) + " " + Ms(d)});
+  std::vector<std::string> names;
+  for (const Job& j : jobs) names.push_back(j.name);
+  const std::vector<int> selected = ShardJobs(static_cast<int>(jobs.size()), parallel.shard);
+  std::vector<DelayRun> runs(jobs.size());
+  RunJobs(names, selected, parallel.workers, [&](int i) {
+    const Job& job = jobs[static_cast<size_t>(i)];
+    DelayRun& run = runs[static_cast<size_t>(i)];
+    run.point = {job.delay, o.jitter_ms, o.loss, job.pc};
+    if (job.experiment < 0) {
+      run.experiment = "door";
+      run.door_run = true;
+      DoorStudyConfig config = r.door;
+      ApplyDelayPoint(run.point, door_period, &config.settings.bilateral);
+      // As `s4c door` runs it: the whole plan, no renders.
+      const DoorLog log = RunDoorTrial(config, job.controller);
+      run.door = ScoreDoor(config, log);
+      run.stable = DoorRunStable(log, &run.max_separation);
+      run.fault = Summary(log.first_fault, log.fault_description);
+      return;
+    }
+    const ExperimentConfig& base = r.experiments[static_cast<size_t>(job.experiment)];
+    run.experiment = base.name;
+    ExperimentConfig e = base;
+    ApplyDelayPoint(run.point, periods[static_cast<size_t>(job.experiment)], &e.bilateral);
+    const TrialLog log = RunTrial(e, job.controller, o.magnitude, job.trial);
+    run.metrics = Score(e, log);
+    run.metrics.controller = job.controller;
+    run.metrics.magnitude = o.magnitude;
+    run.metrics.trial = job.trial;
+    run.stable = run.metrics.stable();
+    run.max_separation = run.metrics.max_position_error;
+    run.fault = Summary(log.first_fault, log.fault_description);
+    if (o.logs && !out.empty()) {
+      const std::string name = job.controller + "_pc" + OnOff(job.pc) + "_" + FormatNumber(job.delay) + "ms_m" +
+                               std::to_string(o.magnitude) + "_t" + std::to_string(job.trial) + ".csv";
+      log.WriteCsv((fs::path(out) / "trials" / base.name / name).string());
+      run.csv = (fs::path("trials") / base.name / name).string();
+    }
+  }, [&](int done, int total, const std::string& name) {
+    // The job's name, and whether its run was stable (known: the job has finished).
+    if (!progress) return;
+    const auto it = std::find(names.begin(), names.end(), name);
+    const bool unstable = it != names.end() && !runs[static_cast<size_t>(it - names.begin())].stable;
+    progress(done, total, name + (unstable ? ": unstable" : ""));
+  });
+  for (const int i : selected) r.runs.push_back(std::move(runs[static_cast<size_t>(i)]));
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -13,6 +13,7 @@
 
 #include <s4c/scenarios/door_study.h>
 #include <s4c/scenarios/experiments.h>
+#include <s4c/scenarios/jobs.h>
 
 #include <nlohmann/json.hpp>
 
@@ -95,11 +96,13 @@ struct DelaySweepResult {
 /// what it expects and what it found.
 std::vector<ExperimentConfig> PrepareDelaySweep(const DelaySweepOptions& options, DoorStudyConfig* door = nullptr);
 
-/// Runs the grid: experiment, controller, passivity off/on, delay, trial (then the door study).
-/// Writes the trial logs under `out`/trials/ if options.logs. `progress(done, total, label)`
-/// after each run.
+/// Runs the grid: experiment, controller, passivity off/on, delay, trial (then the door study),
+/// one job per run, on `parallel.workers` threads; the runs are in that order whatever the
+/// number of workers. Writes the trial logs under `out`/trials/ if options.logs.
+/// `progress(done, total, label)` after each run.
 DelaySweepResult RunDelaySweep(const DelaySweepOptions& options, const std::string& out = "",
-                               const std::function<void(int, int, const std::string&)>& progress = {});
+                               const std::function<void(int, int, const std::string&)>& progress = {},
+                               const Parallel& parallel = {});
 
 /// metrics.json of a delay sweep: the options, each experiment's settings (Cf) and every run.
 nlohmann::json DelaySweepMetrics(const DelaySweepResult& result);

@@ -39,7 +39,7 @@ const Table kTables[] = {
 }  // namespace
 
 DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& out, bool render,
-                             const std::function<void(double, const std::string&)>& progress) {
+                             const std::function<void(double, const std::string&)>& progress, const Parallel& parallel) {
   DoorStudyResult r;
   r.render = render;
   const auto start = std::chrono::steady_clock::now();
@@ -51,20 +51,35 @@ DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& o
     request.video = sim::VideoWriter::Available();
     if (!request.video) r.render_note = "ffmpeg not found: PNG key frames only, no videos";
   }
-  int done = 0;
-  const int total = static_cast<int>(config.settings.controllers.size());
-  for (const auto& c : config.settings.controllers) {
-    if (progress) progress(static_cast<double>(done) / total, c);
-    const DoorLog log = RunDoorTrial(config, c, request, [&](double f) {
-      if (progress) progress((done + f) / total, c + ", t = " + std::to_string(static_cast<int>(f * config.duration)) + " s");
-    });
+  const std::vector<std::string>& controllers = config.settings.controllers;
+  const int total = static_cast<int>(controllers.size());
+  const std::vector<int> selected = ShardJobs(total, parallel.shard);
+  std::vector<DoorLog> runs(controllers.size());  // the log itself is dropped once written and scored
+  std::vector<DoorMetrics> metrics(controllers.size());
+  std::vector<double> end_times(controllers.size());
+  RunJobs(controllers, selected, parallel.workers, [&](int i) {
+    const std::string& c = controllers[static_cast<size_t>(i)];
+    // One worker: the run's own progress, as the run goes; several: per finished run only.
+    std::function<void(double)> within;
+    if (progress && parallel.workers == 1)
+      within = [&, i](double f) {
+        progress((i + f) / total, c + ", t = " + std::to_string(static_cast<int>(f * config.duration)) + " s");
+      };
+    DoorLog log = RunDoorTrial(config, c, request, within);
     log.WriteCsv((trials / (c + ".csv")).string());
-    r.metrics.push_back(ScoreDoor(config, log));
+    metrics[static_cast<size_t>(i)] = ScoreDoor(config, log);
+    end_times[static_cast<size_t>(i)] = log.end_time();
+    log.log = Log();
+    runs[static_cast<size_t>(i)] = std::move(log);
+  }, [&](int done, int all, const std::string& name) { if (progress) progress(static_cast<double>(done) / all, name); });
+  for (const int i : selected) {
+    const std::string& c = controllers[static_cast<size_t>(i)];
+    const DoorLog& log = runs[static_cast<size_t>(i)];
+    r.metrics.push_back(metrics[static_cast<size_t>(i)]);
     for (const auto& [event, file] : log.key_frames) r.key_frames.push_back({c, event, fs::relative(file, out).string()});
     if (!log.video.empty()) r.videos[c] = fs::relative(log.video, out).string();
-    r.simulated_seconds += log.end_time();
+    r.simulated_seconds += end_times[static_cast<size_t>(i)];
     r.door = log.door;
-    ++done;
   }
   if (progress) progress(1.0, "done");
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -19,6 +19,7 @@
 #include <s4c/controller/run/log.h>
 #include <s4c/scenarios/claims.h>
 #include <s4c/scenarios/experiments.h>
+#include <s4c/scenarios/jobs.h>
 #include <s4c/sim/door.h>
 #include <s4c/sim/door_hand.h>
 
@@ -247,9 +248,11 @@ struct DoorStudyResult {
   double simulated_seconds = 0;
 };
 
-/// Every controller of the file; logs, figures, key frames and videos under `out`.
+/// Every controller of the file (one job each: `parallel`'s workers run them side by side);
+/// logs, figures, key frames and videos under `out`. Results in the file's controller order.
 DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& out, bool render,
-                             const std::function<void(double, const std::string&)>& progress = {});
+                             const std::function<void(double, const std::string&)>& progress = {},
+                             const Parallel& parallel = {});
 
 /// A run's body contact: forearm or upper arm in contact for at least this long [s] (a touch, not a graze).
 constexpr double kBodyContactMinTime = 0.5;
@@ -312,11 +315,17 @@ struct DoorSweepResult {
   int runs = 0;
 };
 
-/// The grid of `config.sweep` over the controllers. `progress(done, total, label)` per cell.
-/// Throws FieldError on an empty axis or a value out of range (the hand's own checks, gains in
-/// 0..1, an unknown controller).
+/// The cells of the sweep, one job each, in the order of DoorSweepResult::cells:
+/// "<controller>, K = <K> N/m, D = <D> N s/m, m = <m> kg".
+std::vector<std::string> DoorSweepJobNames(const DoorStudyConfig& config);
+
+/// The grid of `config.sweep` over the controllers (the cells of `parallel.shard`, on
+/// `parallel.workers` threads; a cell's bisection runs in its own job). `progress(done, total,
+/// label)` per cell. Throws FieldError on an empty axis or a value out of range (the hand's own
+/// checks, gains in 0..1, an unknown controller).
 DoorSweepResult RunDoorSweep(const DoorStudyConfig& config,
-                             const std::function<void(int, int, const std::string&)>& progress = {});
+                             const std::function<void(int, int, const std::string&)>& progress = {},
+                             const Parallel& parallel = {});
 
 /// metrics.json of the sweep (settings, the margin's definition, every cell with its runs).
 nlohmann::json DoorSweepMetrics(const DoorStudyConfig& config, const DoorSweepResult& result);

@@ -66,66 +66,94 @@ void SetGain(ExperimentConfig* e, const std::string& name, double g) {
 
 }  // namespace
 
-DoorSweepResult RunDoorSweep(const DoorStudyConfig& config, const std::function<void(int, int, const std::string&)>& progress) {
+namespace {
+
+struct DoorSweepJob {
+  double stiffness, damping, mass;
+  std::string controller;
+};
+
+std::vector<DoorSweepJob> DoorSweepJobs(const DoorStudyConfig& config) {
+  const DoorSweepConfig& s = config.sweep;
+  const std::vector<std::string> controllers = s.controllers.empty() ? config.settings.controllers : s.controllers;
+  std::vector<DoorSweepJob> jobs;
+  for (double m : s.mass)
+    for (double d : s.damping)
+      for (double k : s.stiffness)
+        for (const auto& controller : controllers) jobs.push_back({k, d, m, controller});
+  return jobs;
+}
+
+}  // namespace
+
+std::vector<std::string> DoorSweepJobNames(const DoorStudyConfig& config) {
+  std::vector<std::string> names;
+  for (const DoorSweepJob& j : DoorSweepJobs(config)) {
+    char label[160];
+    std::snprintf(label, sizeof(label), "%s, K = %g N/m, D = %g N s/m, m = %g kg", j.controller.c_str(), j.stiffness,
+                  j.damping, j.mass);
+    names.push_back(label);
+  }
+  return names;
+}
+
+DoorSweepResult RunDoorSweep(const DoorStudyConfig& config, const std::function<void(int, int, const std::string&)>& progress,
+                             const Parallel& parallel) {
   const auto start = std::chrono::steady_clock::now();
   DoorSweepResult r;
   r.sweep = config.sweep;
   const DoorSweepConfig& s = config.sweep;
-  const std::vector<std::string> controllers = s.controllers.empty() ? config.settings.controllers : s.controllers;
-  const int total = static_cast<int>(s.mass.size() * s.damping.size() * s.stiffness.size() * controllers.size());
-  int done = 0;
-  for (double m : s.mass)
-    for (double d : s.damping)
-      for (double k : s.stiffness)
-        for (const auto& controller : controllers) {
-          DoorStudyConfig c = config;
-          c.hand.stiffness = k;
-          c.hand.damping = d;
-          c.hand.mass = m;
-          if (s.duration > 0) c.duration = s.duration;
-          DoorSweepCell cell;
-          cell.stiffness = k, cell.damping = d, cell.mass = m, cell.controller = controller;
-          cell.gain_name = GainName(controller);
-          char label[160];
-          std::snprintf(label, sizeof(label), "%s, K = %g N/m, D = %g N s/m, m = %g kg", controller.c_str(), k, d, m);
-          if (progress) progress(done, total, label);
-          auto run = [&](double gain) {
-            DoorStudyConfig rc = c;
-            if (!cell.gain_name.empty()) SetGain(&rc.settings, cell.gain_name, gain);
-            const DoorLog log = RunDoorTrial(rc, controller, {}, {}, /*stop_when_unstable=*/true);
-            DoorSweepRun out;
-            out.gain = cell.gain_name.empty() ? NAN : gain;
-            out.stable = DoorRunStable(log, &out.max_separation);
-            out.faults = log.faults;
-            out.end_time = log.end_time();
-            out.fault = log.fault_description.substr(0, log.fault_description.find(';'));
-            cell.runs.push_back(out);
-            ++r.runs;
-            return out.stable;
-          };
-          if (cell.gain_name.empty()) {
-            cell.nominal_stable = run(NAN);
-          } else {
-            cell.nominal_gain = GainOf(c.settings, cell.gain_name);
-            std::vector<double> grid = s.gains;
-            grid.push_back(cell.nominal_gain);
-            std::sort(grid.begin(), grid.end());
-            grid.erase(std::unique(grid.begin(), grid.end(), [](double a, double b) { return std::fabs(a - b) < 1e-9; }),
-                       grid.end());
-            // Largest stable index: lo is known stable (or -1), hi known unstable (or past the end).
-            int lo = -1, hi = static_cast<int>(grid.size());
-            while (hi - lo > 1) {
-              const int mid = (lo + hi) / 2;
-              (run(grid[mid]) ? lo : hi) = mid;
-            }
-            cell.margin = lo >= 0 ? grid[lo] : NAN;
-            cell.margin_is_top = lo == static_cast<int>(grid.size()) - 1;
-            cell.nominal_stable = lo >= 0 && cell.nominal_gain <= grid[lo] + 1e-9;
-          }
-          r.cells.push_back(cell);
-          ++done;
-        }
-  if (progress) progress(total, total, "done");
+  const std::vector<DoorSweepJob> jobs = DoorSweepJobs(config);
+  const std::vector<int> selected = ShardJobs(static_cast<int>(jobs.size()), parallel.shard);
+  std::vector<DoorSweepCell> cells(jobs.size());
+  RunJobs(DoorSweepJobNames(config), selected, parallel.workers, [&](int i) {
+    const DoorSweepJob& job = jobs[static_cast<size_t>(i)];
+    DoorStudyConfig c = config;
+    c.hand.stiffness = job.stiffness;
+    c.hand.damping = job.damping;
+    c.hand.mass = job.mass;
+    if (s.duration > 0) c.duration = s.duration;
+    DoorSweepCell& cell = cells[static_cast<size_t>(i)];
+    cell.stiffness = job.stiffness, cell.damping = job.damping, cell.mass = job.mass, cell.controller = job.controller;
+    cell.gain_name = GainName(job.controller);
+    auto run = [&](double gain) {
+      DoorStudyConfig rc = c;
+      if (!cell.gain_name.empty()) SetGain(&rc.settings, cell.gain_name, gain);
+      const DoorLog log = RunDoorTrial(rc, job.controller, {}, {}, /*stop_when_unstable=*/true);
+      DoorSweepRun out;
+      out.gain = cell.gain_name.empty() ? NAN : gain;
+      out.stable = DoorRunStable(log, &out.max_separation);
+      out.faults = log.faults;
+      out.end_time = log.end_time();
+      out.fault = log.fault_description.substr(0, log.fault_description.find(';'));
+      cell.runs.push_back(out);
+      return out.stable;
+    };
+    if (cell.gain_name.empty()) {
+      cell.nominal_stable = run(NAN);
+    } else {
+      cell.nominal_gain = GainOf(c.settings, cell.gain_name);
+      std::vector<double> grid = s.gains;
+      grid.push_back(cell.nominal_gain);
+      std::sort(grid.begin(), grid.end());
+      grid.erase(std::unique(grid.begin(), grid.end(), [](double a, double b) { return std::fabs(a - b) < 1e-9; }),
+                 grid.end());
+      // Largest stable index: lo is known stable (or -1), hi known unstable (or past the end).
+      int lo = -1, hi = static_cast<int>(grid.size());
+      while (hi - lo > 1) {
+        const int mid = (lo + hi) / 2;
+        (run(grid[mid]) ? lo : hi) = mid;
+      }
+      cell.margin = lo >= 0 ? grid[lo] : NAN;
+      cell.margin_is_top = lo == static_cast<int>(grid.size()) - 1;
+      cell.nominal_stable = lo >= 0 && cell.nominal_gain <= grid[lo] + 1e-9;
+    }
+  }, progress);
+  for (const int i : selected) {
+    r.runs += static_cast<int>(cells[static_cast<size_t>(i)].runs.size());
+    r.cells.push_back(std::move(cells[static_cast<size_t>(i)]));
+  }
+  if (progress) progress(static_cast<int>(selected.size()), static_cast<int>(selected.size()), "done");
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -17,35 +17,65 @@ namespace s4c::scenarios {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+
+struct EvaluationJob {
+  int experiment, magnitude, trial;
+  std::string controller;
+  std::string file_stem() const { return controller + "_m" + std::to_string(magnitude) + "_t" + std::to_string(trial); }
+};
+
+std::vector<EvaluationJob> EvaluationJobs(const std::vector<ExperimentConfig>& experiments) {
+  std::vector<EvaluationJob> jobs;
+  for (size_t e = 0; e < experiments.size(); ++e)
+    for (const auto& c : experiments[e].controllers)
+      for (int m = 0; m < experiments[e].magnitudes(); ++m)
+        for (int t = 0; t < experiments[e].trials; ++t) jobs.push_back({static_cast<int>(e), m, t, c});
+  return jobs;
+}
+
+}  // namespace
+
+std::vector<std::string> EvaluationJobNames(const std::vector<ExperimentConfig>& experiments) {
+  std::vector<std::string> names;
+  for (const EvaluationJob& j : EvaluationJobs(experiments))
+    names.push_back(experiments[static_cast<size_t>(j.experiment)].name + "/" + j.file_stem());
+  return names;
+}
+
 EvaluationResult RunEvaluation(const std::vector<ExperimentConfig>& experiments, const std::string& out,
-                               const std::function<void(int, int, const std::string&)>& progress) {
+                               const std::function<void(int, int, const std::string&)>& progress, const Parallel& parallel) {
   EvaluationResult r;
   r.experiments = experiments;
-  int total = 0, done = 0;
-  for (const auto& e : experiments) total += static_cast<int>(e.controllers.size()) * e.magnitudes() * e.trials;
+  const std::vector<EvaluationJob> jobs = EvaluationJobs(experiments);
+  const std::vector<int> selected = ShardJobs(static_cast<int>(jobs.size()), parallel.shard);
   const auto start = std::chrono::steady_clock::now();
-  for (const auto& e : experiments) {
-    r.trials.emplace_back();
-    r.end_frames.emplace_back();
+  for (const auto& e : experiments)
+    if (!out.empty()) fs::create_directories(fs::path(out) / "trials" / e.name);
+  std::vector<TrialMetrics> metrics(jobs.size());
+  std::vector<std::string> frames(jobs.size());
+  RunJobs(EvaluationJobNames(experiments), selected, parallel.workers, [&](int i) {
+    const EvaluationJob& job = jobs[static_cast<size_t>(i)];
+    const ExperimentConfig& e = experiments[static_cast<size_t>(job.experiment)];
     const fs::path dir = fs::path(out) / "trials" / e.name;
-    if (!out.empty()) fs::create_directories(dir);
-    for (const auto& c : e.controllers)
-      for (int m = 0; m < e.magnitudes(); ++m)
-        for (int t = 0; t < e.trials; ++t) {
-          // The first trial of each controller is rendered at its end, from the scenario's camera.
-          const std::string png = !out.empty() && m == 0 && t == 0 ? (dir / (c + "_end.png")).string() : "";
-          if (!png.empty()) fs::remove(png);  // so that only this run's frame is reported
-          const TrialLog log = RunTrial(e, c, m, t, png);
-          if (!png.empty() && fs::exists(png)) r.end_frames.back()[c] = fs::relative(png, out).string();
-          TrialMetrics metrics = Score(e, log);
-          metrics.controller = c;
-          metrics.magnitude = m;
-          metrics.trial = t;
-          const std::string label = e.name + "/" + c + "_m" + std::to_string(m) + "_t" + std::to_string(t);
-          if (!out.empty()) log.WriteCsv((dir / (c + "_m" + std::to_string(m) + "_t" + std::to_string(t) + ".csv")).string());
-          r.trials.back().push_back(metrics);
-          if (progress) progress(++done, total, label);
-        }
+    // The first trial of each controller is rendered at its end, from the scenario's camera.
+    const std::string png = !out.empty() && job.magnitude == 0 && job.trial == 0 ? (dir / (job.controller + "_end.png")).string() : "";
+    if (!png.empty()) fs::remove(png);  // so that only this run's frame is reported
+    const TrialLog log = RunTrial(e, job.controller, job.magnitude, job.trial, png);
+    if (!png.empty() && fs::exists(png)) frames[static_cast<size_t>(i)] = fs::relative(png, out).string();
+    TrialMetrics m = Score(e, log);
+    m.controller = job.controller;
+    m.magnitude = job.magnitude;
+    m.trial = job.trial;
+    if (!out.empty()) log.WriteCsv((dir / (job.file_stem() + ".csv")).string());
+    metrics[static_cast<size_t>(i)] = std::move(m);
+  }, progress);
+  r.trials.resize(experiments.size());
+  r.end_frames.resize(experiments.size());
+  for (const int i : selected) {
+    const EvaluationJob& job = jobs[static_cast<size_t>(i)];
+    r.trials[static_cast<size_t>(job.experiment)].push_back(metrics[static_cast<size_t>(i)]);
+    if (!frames[static_cast<size_t>(i)].empty()) r.end_frames[static_cast<size_t>(job.experiment)][job.controller] = frames[static_cast<size_t>(i)];
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -350,28 +380,35 @@ std::string WriteEvaluationReport(const std::string& out, const EvaluationResult
   return note;
 }
 
+std::vector<std::string> SweepJobNames(const std::string& parameter, const std::vector<double>& values) {
+  std::vector<std::string> names;
+  for (double v : values) names.push_back(parameter + " = " + FormatNumber(v));
+  return names;
+}
+
 std::vector<SweepPoint> RunSweep(const ExperimentConfig& experiment, const std::string& controller,
                                  const std::string& parameter, const std::vector<double>& values, int magnitude,
-                                 const std::function<void(int, int)>& progress) {
+                                 const std::function<void(int, int)>& progress, const Parallel& parallel) {
   if (parameter != "cf" && parameter != "alpha")
     throw ConfigError("sweep: parameter: expected cf or alpha, found '" + parameter + "'");
   if (magnitude < 0 || magnitude >= experiment.magnitudes())
     throw ConfigError("sweep: magnitude " + std::to_string(magnitude) + " outside 0.." + std::to_string(experiment.magnitudes() - 1));
-  std::vector<SweepPoint> points;
-  for (size_t i = 0; i < values.size(); ++i) {
+  const std::vector<int> selected = ShardJobs(static_cast<int>(values.size()), parallel.shard);
+  std::vector<SweepPoint> all(values.size());
+  RunJobs(SweepJobNames(parameter, values), selected, parallel.workers, [&](int i) {
     ExperimentConfig e = experiment;
     if (parameter == "cf")
-      SetForceGain(&e, values[i]);
+      SetForceGain(&e, values[static_cast<size_t>(i)]);
     else
-      SetAccelerationScale(&e, values[i]);
+      SetAccelerationScale(&e, values[static_cast<size_t>(i)]);
     e.Validate();
-    SweepPoint p;
-    p.value = values[i];
+    SweepPoint& p = all[static_cast<size_t>(i)];
+    p.value = values[static_cast<size_t>(i)];
     p.metrics = Score(e, RunTrial(e, controller, magnitude, 0));
     p.metrics.controller = controller;
-    points.push_back(p);
-    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(values.size()));
-  }
+  }, [&](int done, int total, const std::string&) { if (progress) progress(done, total); });
+  std::vector<SweepPoint> points;
+  for (const int i : selected) points.push_back(all[static_cast<size_t>(i)]);
   return points;
 }
 

@@ -6,6 +6,7 @@
 
 #include <s4c/scenarios/claims.h>
 #include <s4c/scenarios/experiments.h>
+#include <s4c/scenarios/jobs.h>
 
 #include <nlohmann/json.hpp>
 
@@ -25,10 +26,16 @@ struct EvaluationResult {
   double wall_seconds = 0;
 };
 
-/// Runs the experiments; writes trial CSVs under out/trials/ when `out` is not empty.
-/// `progress(done, total, label)` after each trial.
+/// The evaluation's jobs, one per trial, in the order of metrics.json: experiment, controller,
+/// magnitude, trial; named "<experiment>/<controller>_m<magnitude>_t<trial>".
+std::vector<std::string> EvaluationJobNames(const std::vector<ExperimentConfig>& experiments);
+
+/// Runs the experiments (the jobs of `parallel.shard`, on `parallel.workers` threads); writes
+/// trial CSVs under out/trials/ when `out` is not empty. `progress(done, total, label)` after
+/// each trial. The result holds the trials run, in job order, whatever the number of workers.
 EvaluationResult RunEvaluation(const std::vector<ExperimentConfig>& experiments, const std::string& out,
-                               const std::function<void(int, int, const std::string&)>& progress = {});
+                               const std::function<void(int, int, const std::string&)>& progress = {},
+                               const Parallel& parallel = {});
 
 /// metrics.json of an evaluation: per experiment its settings, every trial's metrics, and per
 /// metric, controller and joint the mean, std, count and Welch's p against every other
@@ -49,11 +56,15 @@ struct SweepPoint {
   TrialMetrics metrics;
 };
 
+/// The sweep's jobs, one per value: "<parameter> = <value>".
+std::vector<std::string> SweepJobNames(const std::string& parameter, const std::vector<double>& values);
+
 /// Runs `controller` on trial 0 of magnitude `magnitude` of `experiment` for each value of
-/// `parameter` ("cf" = force gain, "alpha" = acceleration scale).
+/// `parameter` ("cf" = force gain, "alpha" = acceleration scale): the values of
+/// `parallel.shard`, on `parallel.workers` threads, returned in the order of `values`.
 std::vector<SweepPoint> RunSweep(const ExperimentConfig& experiment, const std::string& controller,
                                  const std::string& parameter, const std::vector<double>& values, int magnitude,
-                                 const std::function<void(int, int)>& progress = {});
+                                 const std::function<void(int, int)>& progress = {}, const Parallel& parallel = {});
 
 /// The metrics of a sweep (the entry sweeps.<parameter> of the sweep folder's metrics.json): the
 /// experiment's settings, and per value stable, passive, faults, energy, Z11 per joint and, for

@@ -2,6 +2,8 @@
 
 #include <s4c/controller/common.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -22,6 +24,8 @@ std::function<MachineRoom(const std::string&)>& RoomProbe() {
   static std::function<MachineRoom(const std::string&)> probe;
   return probe;
 }
+
+std::atomic<int> g_concurrent_logs{1};
 
 std::size_t RowBytes(const Log& log) {
   std::size_t columns = 0;
@@ -86,6 +90,10 @@ MachineRoom ProbeMachineRoom(const std::string& spill_dir) {
 
 void SetMachineRoomProbe(std::function<MachineRoom(const std::string&)> probe) { RoomProbe() = std::move(probe); }
 
+ConcurrentLogs::ConcurrentLogs(int workers) : previous_(g_concurrent_logs.exchange(std::max(1, workers))) {}
+ConcurrentLogs::~ConcurrentLogs() { g_concurrent_logs = previous_; }
+int ConcurrentLogs::Current() { return g_concurrent_logs; }
+
 std::string SpillFolder(const std::string& dir) {
   if (!dir.empty()) return dir;
   const char* tmp = std::getenv("TMPDIR");
@@ -93,19 +101,23 @@ std::string SpillFolder(const std::string& dir) {
 }
 
 std::string LogFitsMessage(const std::string& run, double duration, std::size_t rows, std::size_t row_bytes,
-                           std::size_t chunk_rows, const std::string& spill_folder, const MachineRoom& room) {
+                           std::size_t chunk_rows, const std::string& spill_folder, const MachineRoom& room,
+                           int workers) {
   const bool spills = chunk_rows > 0 && rows > chunk_rows;
-  const double all = static_cast<double>(rows) * static_cast<double>(row_bytes);
-  const double memory = kLogReadBackFactor * (spills ? static_cast<double>(chunk_rows) * static_cast<double>(row_bytes) : all);
+  const double n = std::max(1, workers);
+  const double all = n * static_cast<double>(rows) * static_cast<double>(row_bytes);
+  const double memory =
+      n * kLogReadBackFactor * (spills ? static_cast<double>(chunk_rows) * static_cast<double>(row_bytes) : all / n);
   char d[64];
   std::snprintf(d, sizeof d, "%.6g s", duration);
-  const std::string what = run + ": " + d + " (" + std::to_string(rows) + " log rows of " + std::to_string(row_bytes) + " bytes)";
+  const std::string what = run + ": " + d + " (" + std::to_string(rows) + " log rows of " + std::to_string(row_bytes) +
+                           " bytes" + (workers > 1 ? ", x" + std::to_string(workers) + " for the workers running at once (-j)" : "") + ")";
   if (room.memory_available > 0 && memory > kLogMemoryShare * static_cast<double>(room.memory_available))
     return what + " needs an estimated " + Megabytes(memory) + " of memory (" +
            (spills ? "one chunk of rows" : "rows x columns x 8 bytes") + ", x" + std::to_string(static_cast<int>(kLogReadBackFactor)) +
            " for reading it back); this machine has " + Megabytes(static_cast<double>(room.memory_available)) +
            " available (MemAvailable) and a run may use " + std::to_string(static_cast<int>(100 * kLogMemoryShare)) +
-           " % of it; shorten --duration or free memory";
+           " % of it; shorten --duration" + std::string(workers > 1 ? ", run fewer workers (-j)" : "") + " or free memory";
   if (spills && room.disk_free > 0 && all > kSpillDiskShare * static_cast<double>(room.disk_free))
     return what + " needs an estimated " + Megabytes(all) + " of disk for its spilled log (rows x columns x 8 bytes) in " +
            spill_folder + ", which has " + Megabytes(static_cast<double>(room.disk_free)) + " free and a run may fill " +
@@ -114,7 +126,8 @@ std::string LogFitsMessage(const std::string& run, double duration, std::size_t 
 }
 
 void ReserveLog(Log* log, std::size_t rows, const std::string& run, double duration) {
-  const std::string refused = LogFitsMessage(run, duration, rows, RowBytes(*log), 0, "", ProbeMachineRoom(""));
+  const std::string refused =
+      LogFitsMessage(run, duration, rows, RowBytes(*log), 0, "", ProbeMachineRoom(""), ConcurrentLogs::Current());
   if (!refused.empty()) throw ConfigError(refused);
   log->Reserve(rows);
 }
@@ -122,7 +135,8 @@ void ReserveLog(Log* log, std::size_t rows, const std::string& run, double durat
 void ReserveSpillingLog(Log* log, std::size_t rows, const std::string& run, double duration, std::size_t chunk_rows,
                         const std::string& dir) {
   const std::string folder = SpillFolder(dir);
-  const std::string refused = LogFitsMessage(run, duration, rows, RowBytes(*log), chunk_rows, folder, ProbeMachineRoom(folder));
+  const std::string refused = LogFitsMessage(run, duration, rows, RowBytes(*log), chunk_rows, folder, ProbeMachineRoom(folder),
+                                             ConcurrentLogs::Current());
   if (!refused.empty()) throw ConfigError(refused);
   log->ReserveSpilling(rows, chunk_rows, dir);
 }

@@ -52,16 +52,36 @@ constexpr double kLogReadBackFactor = 2.0;
 /// folder's free space: a run must not fill the disk other programs (and its own reports) need.
 constexpr double kSpillDiskShare = 0.8;
 
+/// While one is alive, ReserveLog and ReserveSpillingLog count `workers` logs of the size asked
+/// for alive at once (the workers of a parallel command, scenarios/jobs.h, each hold one): the
+/// refusal comes before the run rather than as std::bad_alloc when the workers' logs together
+/// do not fit. Scoped; not nested across threads (the job runner makes one).
+class ConcurrentLogs {
+ public:
+  explicit ConcurrentLogs(int workers);
+  ~ConcurrentLogs();
+  ConcurrentLogs(const ConcurrentLogs&) = delete;
+  ConcurrentLogs& operator=(const ConcurrentLogs&) = delete;
+  /// The count in force: 1 outside any ConcurrentLogs.
+  static int Current();
+
+ private:
+  int previous_;
+};
+
 /// The spill folder Log::ReserveSpilling uses for `dir`: `dir`, else $TMPDIR, else /tmp.
 std::string SpillFolder(const std::string& dir);
 /// "" if a log of `row_bytes` per row and `rows` rows fits `room`; else the refusal: "<run>:
 /// <duration> s needs an estimated N MB of memory (rows x columns x 8 bytes, x2 for reading it
 /// back); this machine has M MB available ..." `chunk_rows` 0: in memory; otherwise spilled
 /// to `spill_folder` in chunks of that many rows (the disk holds every row, memory one chunk).
+/// `workers`: logs of this size alive at once (their memory and disk add up).
 std::string LogFitsMessage(const std::string& run, double duration, std::size_t rows, std::size_t row_bytes,
-                           std::size_t chunk_rows, const std::string& spill_folder, const MachineRoom& room);
+                           std::size_t chunk_rows, const std::string& spill_folder, const MachineRoom& room,
+                           int workers = 1);
 
-/// log->Reserve(rows), unless LogFitsMessage refuses it on this machine: then throws
+/// log->Reserve(rows), unless LogFitsMessage refuses it on this machine (for
+/// ConcurrentLogs::Current() such logs): then throws
 /// ConfigError with the refusal, before anything is allocated. `run` names the run for the
 /// message ("evaluate free_motion: trial 2c-DC m0 t1"), `duration` its simulated length [s].
 void ReserveLog(Log* log, std::size_t rows, const std::string& run, double duration);

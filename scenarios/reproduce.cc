@@ -144,7 +144,7 @@ int Reproduce(const ReproduceOptions& o) {
     EvaluationResult r;
     {
       Progress progress(label("evaluate"));
-      r = RunEvaluation(experiments, dir, progress.Steps());
+      r = RunEvaluation(experiments, dir, progress.Steps(), Parallel{o.workers, {}});
     }
     const std::string note = WriteEvaluationReport(dir, r);
     if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
@@ -163,7 +163,8 @@ int Reproduce(const ReproduceOptions& o) {
     DoorStudyResult r;
     {
       Progress progress(label("door"));
-      r = RunDoorStudy(c, dir, o.render, [&](double f, const std::string& l) { progress.Update(f, l); });
+      r = RunDoorStudy(c, dir, o.render, [&](double f, const std::string& l) { progress.Update(f, l); },
+                       Parallel{o.workers, {}});
     }
     if (!r.render_note.empty()) std::fprintf(stderr, "note: %s\n", r.render_note.c_str());
     const std::string note = WriteDoorReport(dir, c, r);
@@ -192,7 +193,7 @@ int Reproduce(const ReproduceOptions& o) {
       say("sweep of " + parameter + " on hard contact, 4c-DC");
       Progress progress(label("sweep " + parameter));
       const auto points = RunSweep(e, "4c-DC", parameter, std::vector<double>(set.begin(), set.end()), 0,
-                                   progress.Count(parameter));
+                                   progress.Count(parameter), Parallel{o.workers, {}});
       progress.Finish();
       WriteSweepReport((root / "sweep").string(), e, "4c-DC", parameter, points, 0);
     }

@@ -30,6 +30,7 @@ struct ReproduceOptions {
   std::string only = "identify,evaluate,door"; ///< parts to run: identify, evaluate, door, sweep
   bool reidentify = false;                     ///< identify even if <out>/identify/params holds parameters
   bool render = true;                          ///< door key frames and videos
+  int workers = 1;                             ///< threads of each part's jobs (-j), >= 1
 };
 
 /// Runs the parts asked for and writes <out>/report.md and <out>/metrics.json (the claims'

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <set>
 
 namespace s4c::sim {
@@ -84,7 +85,10 @@ void SceneConfig::Validate() const {
 
 World::World(const SceneConfig& config) : config_(config) {
   config_.Validate();
-  mju_user_warning = CountOnlyWarning;
+  // Once per process: MuJoCo's handler is a global, and Worlds are built on several threads at
+  // once by the parallel commands (-j), where even writing the same pointer twice is a race.
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { mju_user_warning = CountOnlyWarning; });
   substeps_ = static_cast<int>(std::lround(config_.control_period / config_.timestep));
 
   // An omitted arm leaves its include empty and takes its random stream with it: stream i stays
@@ -140,7 +144,13 @@ World::World(const SceneConfig& config) : config_(config) {
       arms_.push_back(std::move(arm));
     }
     char error[1024] = "";
-    model_ = mj_loadXML(config_.mjcf_path.c_str(), vfs.get(), error, sizeof(error));
+    {
+      // mj_loadXML keeps the last parsed model in a process-wide global (mj_saveLastXML's) and
+      // frees the previous one: Worlds built on several threads at once (-j) take turns.
+      static std::mutex loading;
+      std::lock_guard<std::mutex> lock(loading);
+      model_ = mj_loadXML(config_.mjcf_path.c_str(), vfs.get(), error, sizeof(error));
+    }
     mj_deleteVFS(vfs.get());
     if (!model_) throw ConfigError(config_.mjcf_path + ": MuJoCo cannot load the scene: " + error);
   } catch (...) {

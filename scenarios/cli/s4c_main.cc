@@ -18,6 +18,7 @@
 #include <s4c/scenarios/replay.h>
 #include <s4c/scenarios/reproduce.h>
 #include <s4c/scenarios/settings.h>
+#include <s4c/scenarios/shard.h>
 #include <s4c/scenarios/soak.h>
 #include <s4c/scenarios/stability.h>
 #include <s4c/hw/cli_flags.h>
@@ -349,6 +350,67 @@ int Identify(const std::string& scene, const IdentifyArgs& a) {
   return 0;
 }
 
+// -j and --shard of the multi-trial commands (scenarios/jobs.h).
+struct JobArgs {
+  int workers = 0;    // 0: every core
+  std::string shard;  // K/N, empty: the whole run
+
+  void Add(CLI::App* cmd, bool shards) {
+    cmd->add_option("-j,--jobs", workers,
+                    "trials run side by side, one thread and World each (0: every core); the results do not depend on it")
+        ->capture_default_str();
+    if (shards)
+      cmd->add_option("--shard", shard,
+                      "run only shard K of N of the job list (job i belongs to shard (i mod N) + 1) and write its "
+                      "results and shard.json to --out, for `s4c merge` (docs/parallel.md)");
+  }
+  Parallel Resolve() const { return {ResolveWorkers(workers), ParseShard(shard)}; }
+};
+
+// The resolved configuration of a sharded command, whose hash tells shards of one run from
+// shards of another: the command, its options, per scenario file its bytes' hash and settings,
+// and the names of every job. Not where a file resolved: hosts may install the data elsewhere.
+json Configuration(const std::string& command, const json& options, const json& settings,
+                   const std::vector<std::string>& files, const std::vector<std::string>& jobs) {
+  json hashes = json::array();
+  for (const auto& f : files) hashes.push_back(FileHash(f));
+  return {{"command", command}, {"options", options}, {"settings", settings}, {"file_hashes", hashes}, {"jobs", jobs}};
+}
+
+// A shard's shard.json, and what to do next.
+void WriteShard(const std::string& out, const std::string& command, const json& options, const json& configuration,
+                const Parallel& p, int job_count, const std::vector<std::string>& names, const std::vector<json>& results,
+                double wall_seconds) {
+  ShardManifest m;
+  m.command = command;
+  m.options = options;
+  m.hash = ConfigurationHash(configuration);
+  m.shard = p.shard;
+  m.job_count = job_count;
+  m.jobs = ShardJobs(job_count, p.shard);
+  for (const int i : m.jobs) m.job_names.push_back(names[static_cast<size_t>(i)]);
+  m.results = results;
+  m.wall_seconds = wall_seconds;
+  WriteShardManifest(out, m);
+  std::printf("%s: shard %s, %zu of %d jobs in %.1f s; wrote %s/shard.json (combine the %d shards with `s4c merge --out DIR "
+              "SHARD_DIR...`)\n",
+              command.c_str(), p.shard.ToString().c_str(), m.jobs.size(), job_count, wall_seconds, out.c_str(), p.shard.count);
+}
+
+// The shards' configuration must be the one their options resolve to now.
+void CheckShardsMatch(const std::vector<ShardManifest>& shards, const json& configuration) {
+  const std::string now = ConfigurationHash(configuration);
+  if (now != shards.front().hash)
+    throw ConfigError("merge: the shards ran configuration " + shards.front().hash + ", their options resolve to " + now +
+                      " here (a scenario file, or the data folder, differs from where the shards ran)");
+}
+
+double LongestShard(const std::vector<ShardManifest>& shards) {
+  double wall = 0;
+  for (const auto& m : shards) wall = std::max(wall, m.wall_seconds);
+  return wall;
+}
+
 // What `s4c evaluate` may set in every scenario file it reads; unset: the file's value.
 struct EvaluateOverrides {
   std::optional<int> trials;
@@ -357,8 +419,8 @@ struct EvaluateOverrides {
   std::optional<std::string> implementation;  // paper or group: every setting it switches
 };
 
-int Evaluate(const std::vector<std::string>& files, const std::string& out, const EvaluateOverrides& set,
-             const std::string& parameters_dir = "", const std::string& group_logs = "") {
+std::vector<ExperimentConfig> EvaluationExperiments(const std::vector<std::string>& files, const EvaluateOverrides& set,
+                                                    const std::string& parameters_dir, const std::string& group_logs) {
   std::vector<ExperimentConfig> experiments;
   for (const auto& f : files) {
     ExperimentConfig e = LoadExperiment(ModelPath(f));
@@ -377,13 +439,95 @@ int Evaluate(const std::vector<std::string>& files, const std::string& out, cons
                   {{&e.trials, "--trials"}, {&e.duration, "--duration"}, {&e.controllers, "--controllers"}});
     experiments.push_back(e);
   }
+  return experiments;
+}
+
+json EvaluateOptionsJson(const std::vector<std::string>& files, const EvaluateOverrides& set, const std::string& group_logs) {
+  json o = {{"scenarios", files}, {"group_logs", group_logs}};
+  o["trials"] = set.trials ? json(*set.trials) : json();
+  o["duration"] = set.duration ? json(*set.duration) : json();
+  o["controllers"] = set.controllers ? json(*set.controllers) : json();
+  o["implementation"] = set.implementation ? json(*set.implementation) : json();
+  return o;
+}
+
+json EvaluateConfiguration(const std::vector<ExperimentConfig>& experiments, const json& options) {
+  json settings = json::array();
+  std::vector<std::string> files;
+  for (const auto& e : experiments) {
+    settings.push_back({{"name", e.name}, {"settings", SettingsJson(e)}});
+    files.push_back(e.file);
+  }
+  return Configuration("evaluate", options, settings, files, EvaluationJobNames(experiments));
+}
+
+int Evaluate(const std::vector<std::string>& files, const std::string& out, const EvaluateOverrides& set,
+             const std::string& parameters_dir = "", const std::string& group_logs = "", const JobArgs& jobs = {}) {
+  const std::vector<ExperimentConfig> experiments = EvaluationExperiments(files, set, parameters_dir, group_logs);
+  const Parallel parallel = jobs.Resolve();
   Progress progress("evaluate");
-  const EvaluationResult r = RunEvaluation(experiments, out, progress.Steps());
+  const EvaluationResult r = RunEvaluation(experiments, out, progress.Steps(), parallel);
   progress.Finish();
+  if (!parallel.shard.whole()) {
+    const json options = EvaluateOptionsJson(files, set, group_logs);
+    std::vector<json> results;
+    for (size_t e = 0; e < r.trials.size(); ++e)
+      for (const TrialMetrics& t : r.trials[e]) {
+        const auto frame = r.end_frames[e].find(t.controller);
+        const bool first = t.magnitude == 0 && t.trial == 0 && frame != r.end_frames[e].end();
+        results.push_back({{"metrics", TrialMetricsJson(t)}, {"end_frame", first ? frame->second : ""}});
+      }
+    const std::vector<std::string> names = EvaluationJobNames(experiments);
+    WriteShard(out, "evaluate", options, EvaluateConfiguration(experiments, options), parallel, static_cast<int>(names.size()),
+               names, results, r.wall_seconds);
+    return 0;
+  }
   const std::string note = WriteEvaluationReport(out, r);
   if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
   std::printf("evaluated %zu experiments in %.1f s; wrote %s/report.md, metrics.json, trials/\n", experiments.size(),
               r.wall_seconds, out.c_str());
+  return 0;
+}
+
+// The shards' options as an evaluation's overrides.
+EvaluateOverrides EvaluateOverridesFromJson(const json& o) {
+  EvaluateOverrides set;
+  if (o.value("trials", json()).is_number_integer()) set.trials = o["trials"].get<int>();
+  if (o.value("duration", json()).is_number()) set.duration = o["duration"].get<double>();
+  if (o.value("controllers", json()).is_string()) set.controllers = o["controllers"].get<std::string>();
+  if (o.value("implementation", json()).is_string()) set.implementation = o["implementation"].get<std::string>();
+  return set;
+}
+
+int MergeEvaluate(const std::vector<ShardManifest>& shards, const std::string& out) {
+  const json& options = shards.front().options;
+  const std::vector<std::string> files = options.value("scenarios", std::vector<std::string>{});
+  const std::string group_logs = options.value("group_logs", "");
+  const std::vector<ExperimentConfig> experiments = EvaluationExperiments(files, EvaluateOverridesFromJson(options), "", group_logs);
+  CheckShardsMatch(shards, EvaluateConfiguration(experiments, options));
+  const std::vector<json> results = MergedResults(shards);
+  EvaluationResult r;
+  r.experiments = experiments;
+  r.trials.resize(experiments.size());
+  r.end_frames.resize(experiments.size());
+  size_t job = 0;
+  for (size_t e = 0; e < experiments.size(); ++e) {
+    const size_t count = experiments[e].controllers.size() * static_cast<size_t>(experiments[e].magnitudes()) *
+                         static_cast<size_t>(experiments[e].trials);
+    for (size_t k = 0; k < count; ++k, ++job) {
+      const std::string where = "shard job " + std::to_string(job);
+      const TrialMetrics t = TrialMetricsFromJson(results[job].value("metrics", json()), where);
+      const std::string frame = results[job].value("end_frame", "");
+      if (!frame.empty()) r.end_frames[e][t.controller] = frame;
+      r.trials[e].push_back(t);
+    }
+  }
+  r.wall_seconds = LongestShard(shards);
+  CopyShardFiles(shards, "trials", out);
+  const std::string note = WriteEvaluationReport(out, r);
+  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+  std::printf("merged %zu shards of evaluate (%zu trials); wrote %s/report.md, metrics.json, trials/\n", shards.size(),
+              results.size(), out.c_str());
   return 0;
 }
 
@@ -395,7 +539,7 @@ struct DoorOverrides {
 };
 
 int Door(const std::string& file, const std::string& out, const DoorOverrides& set, bool render,
-         const std::string& parameters_dir = "") {
+         const std::string& parameters_dir = "", const JobArgs& jobs = {}) {
   DoorStudyConfig c = LoadDoorStudy(ModelPath(file));
   c.settings.bilateral.parameters_dir = parameters_dir;
   if (set.controllers) c.settings.controllers = SplitList(*set.controllers);
@@ -403,8 +547,10 @@ int Door(const std::string& file, const std::string& out, const DoorOverrides& s
   if (set.camera) c.render.camera = *set.camera;
   ValidateFlags(c.file, [&] { c.Validate(); },
                 {{&c.settings.controllers, "--controllers"}, {&c.duration, "--duration"}});
+  const Parallel parallel = jobs.Resolve();
   Progress progress("door");
-  const DoorStudyResult r = RunDoorStudy(c, out, render, [&](double f, const std::string& l) { progress.Update(f, l); });
+  const DoorStudyResult r =
+      RunDoorStudy(c, out, render, [&](double f, const std::string& l) { progress.Update(f, l); }, parallel);
   progress.Finish();
   if (!r.render_note.empty()) std::fprintf(stderr, "note: %s\n", r.render_note.c_str());
   const std::string note = WriteDoorReport(out, c, r);
@@ -432,8 +578,14 @@ int Soak(SoakOptions o, const std::string& controllers, const std::string& parts
   return r.passed() ? 0 : 1;
 }
 
-int Sweep(const std::string& file, const std::string& parameter, const std::string& values_text,
-          const std::string& controller, int magnitude, const std::string& out) {
+// The sweep as its options resolve: the scenario, every value checked before the first run.
+struct SweepSetup {
+  ExperimentConfig experiment;
+  std::vector<double> values;
+};
+
+SweepSetup ResolveSweep(const std::string& file, const std::string& parameter, const std::string& values_text,
+                        const std::string& controller, int magnitude) {
   const ExperimentConfig e = LoadExperiment(ModelPath(file));
   const std::vector<double> values = ParseNumbers(values_text, "--values", limits::kMaxSweepValues);
   if (values.empty()) throw ConfigError("--values: expected at least one value, found none");
@@ -459,10 +611,57 @@ int Sweep(const std::string& file, const std::string& parameter, const std::stri
                         error.problem());
     }
   }
+  return {e, values};
+}
+
+json SweepOptionsJson(const std::string& file, const std::string& parameter, const std::string& values_text,
+                      const std::string& controller, int magnitude) {
+  return {{"scenario", file}, {"parameter", parameter}, {"values", values_text}, {"controller", controller}, {"magnitude", magnitude}};
+}
+
+json SweepConfiguration(const SweepSetup& s, const std::string& parameter, const json& options) {
+  return Configuration("sweep", options, {{"name", s.experiment.name}, {"settings", SettingsJson(s.experiment)}, {"values", s.values}},
+                       {s.experiment.file}, SweepJobNames(parameter, s.values));
+}
+
+int Sweep(const std::string& file, const std::string& parameter, const std::string& values_text,
+          const std::string& controller, int magnitude, const std::string& out, const JobArgs& jobs = {}) {
+  const SweepSetup setup = ResolveSweep(file, parameter, values_text, controller, magnitude);
+  const Parallel parallel = jobs.Resolve();
   Progress progress("sweep " + parameter);
-  const auto points = RunSweep(e, controller, parameter, values, magnitude, progress.Count(parameter));
+  const auto start = std::chrono::steady_clock::now();
+  const auto points = RunSweep(setup.experiment, controller, parameter, setup.values, magnitude, progress.Count(parameter), parallel);
   progress.Finish();
-  std::printf("%s", WriteSweepReport(out, e, controller, parameter, points, magnitude).c_str());
+  if (!parallel.shard.whole()) {
+    std::vector<json> results;
+    for (const SweepPoint& p : points) results.push_back({{"value", ExactNumber(p.value)}, {"metrics", TrialMetricsJson(p.metrics)}});
+    const json options = SweepOptionsJson(file, parameter, values_text, controller, magnitude);
+    WriteShard(out, "sweep", options, SweepConfiguration(setup, parameter, options), parallel,
+               static_cast<int>(setup.values.size()), SweepJobNames(parameter, setup.values), results,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return 0;
+  }
+  std::printf("%s", WriteSweepReport(out, setup.experiment, controller, parameter, points, magnitude).c_str());
+  return 0;
+}
+
+int MergeSweep(const std::vector<ShardManifest>& shards, const std::string& out) {
+  const json& o = shards.front().options;
+  const std::string parameter = o.value("parameter", ""), controller = o.value("controller", "");
+  const int magnitude = o.value("magnitude", 0);
+  const SweepSetup setup = ResolveSweep(o.value("scenario", ""), parameter, o.value("values", ""), controller, magnitude);
+  CheckShardsMatch(shards, SweepConfiguration(setup, parameter, o));
+  std::vector<SweepPoint> points;
+  const std::vector<json> results = MergedResults(shards);
+  for (size_t i = 0; i < results.size(); ++i) {
+    const std::string where = "shard job " + std::to_string(i);
+    SweepPoint p;
+    p.value = ExactDouble(results[i].value("value", json()), where + ".value");
+    p.metrics = TrialMetricsFromJson(results[i].value("metrics", json()), where);
+    points.push_back(p);
+  }
+  std::printf("%s", WriteSweepReport(out, setup.experiment, controller, parameter, points, magnitude).c_str());
+  std::printf("merged %zu shards of sweep (%zu values) into %s\n", shards.size(), points.size(), out.c_str());
   return 0;
 }
 
@@ -473,7 +672,7 @@ struct DoorSweepOverrides {
   std::optional<double> duration;                                         // [s]
 };
 
-int DoorSweep(const std::string& file, const std::string& out, const DoorSweepOverrides& set) {
+DoorStudyConfig ResolveDoorSweep(const std::string& file, const DoorSweepOverrides& set) {
   DoorStudyConfig c = LoadDoorStudy(ModelPath(file));
   if (set.quick) c.sweep = DoorSweepConfig::Quick();
   auto values = [](const std::string& text, const char* flag) { return ParseNumbers(text, flag, limits::kMaxSweepValues); };
@@ -486,14 +685,92 @@ int DoorSweep(const std::string& file, const std::string& out, const DoorSweepOv
   ValidateFlags(c.file, [&] { c.Validate(); },
                 {{&c.sweep.stiffness, "--stiffness"}, {&c.sweep.damping, "--damping"}, {&c.sweep.mass, "--mass"},
                  {&c.sweep.gains, "--gains"}, {&c.sweep.controllers, "--controllers"}, {&c.sweep.duration, "--duration"}});
+  return c;
+}
+
+json DoorSweepOptionsJson(const std::string& file, const DoorSweepOverrides& set) {
+  json o = {{"scenario", file}, {"quick", set.quick}};
+  const std::pair<const char*, const std::optional<std::string>*> lists[] = {
+      {"stiffness", &set.stiffness}, {"damping", &set.damping}, {"mass", &set.mass}, {"gains", &set.gains}, {"controllers", &set.controllers}};
+  for (const auto& [key, value] : lists) o[key] = *value ? json(**value) : json();
+  o["duration"] = set.duration ? json(*set.duration) : json();
+  return o;
+}
+
+DoorSweepOverrides DoorSweepOverridesFromJson(const json& o) {
+  DoorSweepOverrides set;
+  set.quick = o.value("quick", false);
+  const std::pair<const char*, std::optional<std::string>*> lists[] = {
+      {"stiffness", &set.stiffness}, {"damping", &set.damping}, {"mass", &set.mass}, {"gains", &set.gains}, {"controllers", &set.controllers}};
+  for (const auto& [key, field] : lists)
+    if (o.value(key, json()).is_string()) *field = o[key].get<std::string>();
+  if (o.value("duration", json()).is_number()) set.duration = o["duration"].get<double>();
+  return set;
+}
+
+json DoorSweepConfiguration(const DoorStudyConfig& c, const json& options) {
+  // What the sweep's metrics say of its settings (DoorSweepMetrics without the cells), plus the hand.
+  DoorSweepResult empty;
+  empty.sweep = c.sweep;
+  json settings = DoorSweepMetrics(c, empty);
+  settings.erase("wall_seconds");
+  settings.erase("file");  // where it resolved on this host; its bytes are hashed
+  settings["hand_config"] = {{"stiffness", c.hand.stiffness}, {"damping", c.hand.damping}, {"mass", c.hand.mass},
+                             {"waypoints", c.hand.waypoints.size()}, {"duration", c.duration}};
+  return Configuration("door-sweep", options, settings, {c.file}, DoorSweepJobNames(c));
+}
+
+int DoorSweep(const std::string& file, const std::string& out, const DoorSweepOverrides& set, const JobArgs& jobs = {}) {
+  const DoorStudyConfig c = ResolveDoorSweep(file, set);
+  const Parallel parallel = jobs.Resolve();
   Progress progress("door-sweep");
-  const DoorSweepResult r = RunDoorSweep(c, progress.Steps());
+  const DoorSweepResult r = RunDoorSweep(c, progress.Steps(), parallel);
   progress.Finish();
+  if (!parallel.shard.whole()) {
+    std::vector<json> results;
+    for (const DoorSweepCell& cell : r.cells) results.push_back(DoorSweepCellJson(cell));
+    const json options = DoorSweepOptionsJson(file, set);
+    const std::vector<std::string> names = DoorSweepJobNames(c);
+    WriteShard(out, "door-sweep", options, DoorSweepConfiguration(c, options), parallel, static_cast<int>(names.size()), names,
+               results, r.wall_seconds);
+    return 0;
+  }
   const std::string note = WriteDoorSweepReport(out, c, r);
   if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
   std::printf("door sweep: %zu grid points x controllers, %d runs in %.1f s; wrote %s/report.md\n", r.cells.size(), r.runs,
               r.wall_seconds, out.c_str());
   return 0;
+}
+
+int MergeDoorSweep(const std::vector<ShardManifest>& shards, const std::string& out) {
+  const json& o = shards.front().options;
+  const DoorStudyConfig c = ResolveDoorSweep(o.value("scenario", ""), DoorSweepOverridesFromJson(o));
+  CheckShardsMatch(shards, DoorSweepConfiguration(c, o));
+  DoorSweepResult r;
+  r.sweep = c.sweep;
+  const std::vector<json> results = MergedResults(shards);
+  for (size_t i = 0; i < results.size(); ++i) {
+    r.cells.push_back(DoorSweepCellFromJson(results[i], "shard job " + std::to_string(i)));
+    r.runs += static_cast<int>(r.cells.back().runs.size());
+  }
+  r.wall_seconds = LongestShard(shards);
+  const std::string note = WriteDoorSweepReport(out, c, r);
+  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+  std::printf("merged %zu shards of door-sweep (%zu cells, %d runs); wrote %s/report.md\n", shards.size(), r.cells.size(), r.runs,
+              out.c_str());
+  return 0;
+}
+
+int Merge(const std::vector<std::string>& dirs, const std::string& out) {
+  const std::vector<ShardManifest> shards = ReadShards(dirs);
+  const std::string& command = shards.front().command;
+  if (command == "evaluate") return MergeEvaluate(shards, out);
+  if (command == "sweep") return MergeSweep(shards, out);
+  if (command == "door-sweep") return MergeDoorSweep(shards, out);
+  std::string supported;
+  for (const auto& c : kShardedCommands) supported += (supported.empty() ? "" : ", ") + c;
+  throw ConfigError("merge: " + shards.front().dir + " is a shard of `s4c " + command + "`, which merge does not combine (it combines " +
+                    supported + ")");
 }
 
 // What `s4c delay-sweep` reads as text: the lists and the passivity settings.
@@ -503,7 +780,7 @@ struct DelaySweepArgs {
               passivity = "off,on", out = "results/delay_sweep";
 };
 
-int DelaySweep(DelaySweepArgs a) {
+int DelaySweep(DelaySweepArgs a, const JobArgs& jobs = {}) {
   DelaySweepOptions& o = a.options;
   o.delays_ms = ParseNumbers(a.delays, "--delays", limits::kMaxSweepValues);
   o.controllers = SplitList(a.controllers);
@@ -513,8 +790,9 @@ int DelaySweep(DelaySweepArgs a) {
     o.passivity.push_back(word == "on");
   }
   // RunDelaySweep checks every option against the files before the first run.
+  const Parallel parallel = jobs.Resolve();
   Progress progress("delay-sweep");
-  const DelaySweepResult r = RunDelaySweep(o, a.out, progress.Steps());
+  const DelaySweepResult r = RunDelaySweep(o, a.out, progress.Steps(), parallel);
   progress.Finish();
   const std::string note = WriteDelaySweepReport(a.out, r);
   if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
@@ -794,6 +1072,8 @@ int main(int argc, char** argv) {
                        "paper (the paper's text) or group (the group's code: ff at the own state, estimate from the last "
                        "output, unfiltered, libbarrett-style gravity, logged kd); default: each file's")
       ->check(CLI::IsMember({"paper", "group"}));
+  JobArgs eval_jobs, sweep_jobs, door_jobs, door_sweep_jobs, delay_sweep_jobs;
+  eval_jobs.Add(evaluate, true);
   std::string eval_group_logs;
   evaluate->add_option("--group-logs", eval_group_logs,
                        "also write each trial's leader side in the paper's group's log layout, one folder per trial "
@@ -810,6 +1090,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--controller", sweep_controller, "architecture")->capture_default_str();
   sweep->add_option("--magnitude", sweep_magnitude, "magnitude index of the scenario")->capture_default_str();
   sweep->add_option("--out", sweep_out, "results folder")->capture_default_str();
+  sweep_jobs.Add(sweep, true);
 
   CLI::App* door = app.add_subcommand("door", "the door-opening case study: every controller, scored, plotted and rendered");
   std::string door_file = kDoorFile, door_out = "results/door";
@@ -821,6 +1102,7 @@ int main(int argc, char** argv) {
   door->add_option("--duration", door_set.duration, "run length [s] (default: the file's)");
   door->add_option("--camera", door_set.camera, "camera of the scene to render from (default: the file's)");
   door->add_flag("--no-render", door_no_render, "no key frames or videos");
+  door_jobs.Add(door, false);
 
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "main job: identification, transparency evaluation and door study, figures, renders, one report");
@@ -830,6 +1112,8 @@ int main(int argc, char** argv) {
   reproduce->add_option("--only", repro.only, "comma-separated parts: identify, evaluate, door, sweep")->capture_default_str();
   reproduce->add_flag("--reidentify", repro.reidentify, "identify again even if <out>/identify/params holds parameters");
   reproduce->add_flag("--no-render", repro_no_render, "no key frames or videos");
+  int repro_workers = 0;
+  reproduce->add_option("-j,--jobs", repro_workers, "trials run side by side in each part (0: every core)")->capture_default_str();
 
   CLI::App* replay = app.add_subcommand(
       "replay", "play a logged bilateral run's leader (the paper's group's log layout) to the simulated follower; compare");
@@ -856,6 +1140,7 @@ int main(int argc, char** argv) {
   door_sweep->add_option("--gains", door_sweep_set.gains, "force-feedback gains searched, 0..1 (default: the file's)");
   door_sweep->add_option("--controllers", door_sweep_set.controllers, "comma-separated (default: the file's sweep: list)");
   door_sweep->add_option("--duration", door_sweep_set.duration, "run length [s] (default: the file's)");
+  door_sweep_jobs.Add(door_sweep, true);
   CLI::App* delay_sweep = app.add_subcommand(
       "delay-sweep",
       "the controllers under link delay, jitter and loss, passivity controller off and on: stability, channel energy, "
@@ -879,9 +1164,18 @@ int main(int argc, char** argv) {
   delay_sweep->add_option("--door-duration", ds.options.door_duration, "door run length [s] (0: the file's)")->capture_default_str();
   delay_sweep->add_flag("--logs", ds.options.logs, "also write every trial's log (CSV) under <out>/trials/");
   delay_sweep->add_option("--out", ds.out, "results folder")->capture_default_str();
+  delay_sweep_jobs.Add(delay_sweep, false);
   delay_sweep->footer(
       "Every run raises both sides' link_policy.max_delay to 1 s, so that the sides run the law at any delay instead "
       "of holding. Writes metrics.json, delay_sweep.csv, report.md and delay_sweep_<experiment>.png (docs/delay.md).");
+  CLI::App* merge = app.add_subcommand(
+      "merge", "combine the shard folders of one `--shard K/N` run (evaluate, sweep, door-sweep) into its results");
+  std::string merge_out;
+  std::vector<std::string> merge_dirs;
+  merge->add_option("--out", merge_out, "results folder, as the unsharded run's --out")->required();
+  merge->add_option("shards", merge_dirs, "the --out folders of shards 1/N .. N/N, any order")->required();
+  merge->footer("Writes what the unsharded run writes (metrics.json, CSVs, report.md, plots); wall-time fields are the longest "
+                "shard's. docs/parallel.md.");
   CLI::App* stability = app.add_subcommand(
       "stability", "linear model of the bilateral loop: poles, Cf boundary, mechanism, checked against the sim; tracking-error spectra");
   StabilityOptions stab;
@@ -935,19 +1229,22 @@ int main(int argc, char** argv) {
     if (identify->parsed()) return Identify(ic.scene, ia);
     if (reproduce->parsed()) {
       repro.render = !repro_no_render;
+      repro.workers = ResolveWorkers(repro_workers);
       return Reproduce(repro);
     }
-    if (door_sweep->parsed()) return DoorSweep(door_sweep_file, door_sweep_out, door_sweep_set);
-    if (door->parsed()) return Door(door_file, door_out, door_set, !door_no_render);
+    if (door_sweep->parsed()) return DoorSweep(door_sweep_file, door_sweep_out, door_sweep_set, door_sweep_jobs);
+    if (door->parsed()) return Door(door_file, door_out, door_set, !door_no_render, "", door_jobs);
+    if (merge->parsed()) return Merge(merge_dirs, merge_out);
     if (stability->parsed()) {
       stab.controllers = SplitList(stab_controllers);
       stab.simulate = !stab_no_sim;
       stab.spectra = !stab_no_spectra;
       return Stability(stab, stab_out);
     }
-    if (delay_sweep->parsed()) return DelaySweep(ds);
-    if (sweep->parsed()) return Sweep(sweep_file, sweep_param, sweep_values, sweep_controller, sweep_magnitude, sweep_out);
-    if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_set, "", eval_group_logs);
+    if (delay_sweep->parsed()) return DelaySweep(ds, delay_sweep_jobs);
+    if (sweep->parsed())
+      return Sweep(sweep_file, sweep_param, sweep_values, sweep_controller, sweep_magnitude, sweep_out, sweep_jobs);
+    if (evaluate->parsed()) return Evaluate(eval_files, eval_out, eval_set, "", eval_group_logs, eval_jobs);
     if (replay->parsed()) return Replay(ro, replay_out);
     if (render->parsed()) return Render(render_args, render_out, q_leader, q_follower);
     if (run->parsed()) return Run(run_args, duration, run_out);

@@ -7,10 +7,12 @@
 #include <s4c/scenarios/settings.h>
 #include <s4c/sim/video_writer.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
 namespace s4c::scenarios {
@@ -57,21 +59,32 @@ DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& o
   std::vector<DoorLog> runs(controllers.size());  // the log itself is dropped once written and scored
   std::vector<DoorMetrics> metrics(controllers.size());
   std::vector<double> end_times(controllers.size());
+  // Progress from inside each run, as it goes, and at its end: the share of the simulated time
+  // done over every run, one line at a time whichever worker reports.
+  std::mutex progress_mutex;
+  std::vector<double> fraction(controllers.size(), 0.0);
+  auto report = [&](int i, double f, const std::string& label) {
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    fraction[static_cast<size_t>(i)] = f;
+    double sum = 0;
+    for (const int k : selected) sum += fraction[static_cast<size_t>(k)];
+    progress(sum / static_cast<double>(std::max<size_t>(1, selected.size())), label);
+  };
   RunJobs(controllers, selected, parallel.workers, [&](int i) {
     const std::string& c = controllers[static_cast<size_t>(i)];
-    // One worker: the run's own progress, as the run goes; several: per finished run only.
-    std::function<void(double)> within;
-    if (progress && parallel.workers == 1)
-      within = [&, i](double f) {
-        progress((i + f) / total, c + ", t = " + std::to_string(static_cast<int>(f * config.duration)) + " s");
-      };
-    DoorLog log = RunDoorTrial(config, c, request, within);
+    DoorLog log = RunDoorTrial(config, c, request, [&, i](double f) {
+      report(i, f, c + ", t = " + std::to_string(static_cast<int>(f * config.duration)) + " s");
+    });
     log.WriteCsv((trials / (c + ".csv")).string());
     metrics[static_cast<size_t>(i)] = ScoreDoor(config, log);
     end_times[static_cast<size_t>(i)] = log.end_time();
     log.log = Log();
     runs[static_cast<size_t>(i)] = std::move(log);
-  }, [&](int done, int all, const std::string& name) { if (progress) progress(static_cast<double>(done) / all, name); });
+  }, [&](int, int, const std::string& name) {
+    const auto at = std::find(controllers.begin(), controllers.end(), name.substr(0, name.find(": FAILED")));
+    report(at == controllers.end() ? 0 : static_cast<int>(at - controllers.begin()), 1.0, name);
+  });
   for (const int i : selected) {
     const std::string& c = controllers[static_cast<size_t>(i)];
     const DoorLog& log = runs[static_cast<size_t>(i)];

@@ -242,6 +242,26 @@ TEST(Parallel, SweepAsTwoShardsMergesToTheUnshardedRun) {
   fs::remove_all(dir);
 }
 
+TEST(Parallel, DoorSweepAsTwoShardsMergesToTheUnshardedRun) {
+  const fs::path dir = TempDir("door_sweep_shards");
+  // Two cells: 2c-GC (one run) and 4c-DC (a bisection over Cf), 3 s door runs.
+  const std::string args = "door-sweep --stiffness 650 --damping 27.5 --mass 1 --gains 0,1 --controllers 2c-GC,4c-DC "
+                           "--duration 3 -j 1";
+  ASSERT_EQ(RunS4c(args + " --out " + (dir / "whole").string()).code, 0);
+  for (const char* k : {"1", "2"}) {
+    const auto r = RunS4c(args + " --shard " + k + "/2 --out " + (dir / ("d" + std::string(k))).string());
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  const auto merged = RunS4c("merge --out " + (dir / "merged").string() + " " + (dir / "d2").string() + " " + (dir / "d1").string());
+  ASSERT_EQ(merged.code, 0) << merged.out;
+  const json whole = Metrics(dir / "whole");
+  EXPECT_EQ(whole["cells"].size(), 2u);
+  EXPECT_EQ(whole, Metrics(dir / "merged"));
+  for (const char* csv : {"door_sweep_2c-GC.csv", "door_sweep_4c-DC.csv"})
+    EXPECT_EQ(Read(dir / "whole" / csv), Read(dir / "merged" / csv)) << csv;
+  fs::remove_all(dir);
+}
+
 TEST(Parallel, MergeRefusesShardsThatDoNotAddUp) {
   const fs::path dir = TempDir("merge_errors");
   const std::string sweep = "sweep --parameter cf --controller 4c-DC -j 1 --values ";

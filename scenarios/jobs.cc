@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <exception>
 #include <mutex>
+#include <new>
 #include <thread>
 
 namespace s4c::scenarios {
@@ -59,6 +60,8 @@ void RunJobs(const std::vector<std::string>& names, const std::vector<int>& sele
       std::string failure;
       try {
         job(i);
+      } catch (const std::bad_alloc&) {
+        failure = OutOfMemoryMessage("running it");
       } catch (const std::exception& e) {
         failure = e.what();
       } catch (...) {

@@ -208,7 +208,7 @@ TEST(Parallel, EvaluateAsThreeShardsThroughGnuParallelMergesToTheUnshardedRun) {
   const auto whole = RunS4c(kEvaluate + " -j 1 --out " + (dir / "whole").string());
   ASSERT_EQ(whole.code, 0) << whole.out;
   const std::string s4c = S4C_S4C_BINARY;
-  const auto shards = RunCommand("cd " + dir.string() + " && parallel -j 3 " + s4c + " " + kEvaluate +
+  const auto shards = RunCommand("cd " + dir.string() + " && parallel --will-cite -j 3 " + s4c + " " + kEvaluate +
                                  " -j 1 --shard {}/3 --out d{} ::: 1 2 3");
   ASSERT_EQ(shards.code, 0) << shards.out;
   for (const char* d : {"d1", "d2", "d3"}) {

@@ -295,6 +295,14 @@ TEST(Parallel, MergeRefusesShardsThatDoNotAddUp) {
   const auto door = RunS4c("door --shard 1/2 --out " + (dir / "x").string());
   EXPECT_NE(door.code, 0);
   EXPECT_NE(door.out.find("--shard"), std::string::npos) << door.out;
+  // Shards of a command merge does not combine.
+  for (const char* d : {"a1", "a2"}) {
+    json j = json::parse(std::ifstream(dir / d / "shard.json"));
+    j["command"] = "delay-sweep";
+    fs::create_directories(dir / (std::string("x") + d));
+    std::ofstream(dir / (std::string("x") + d) / "shard.json") << j.dump();
+  }
+  expect(merge({"xa1", "xa2"}), "a shard of `s4c delay-sweep`, which merge does not combine (it combines evaluate, sweep, door-sweep)");
   EXPECT_EQ(merge({"a1", "a2"}).code, 0);
   fs::remove_all(dir);
 }

@@ -209,44 +209,67 @@ std::vector<ExperimentConfig> PrepareDelaySweep(const DelaySweepOptions& o, Door
   return experiments;
 }
 
-DelaySweepResult RunDelaySweep(const DelaySweepOptions& o, const std::string& out,
-                               const std::function<void(int, int, const std::string&)>& progress, const Parallel& parallel) {
-  DelaySweepResult r;
-  r.options = o;
-  r.experiments = PrepareDelaySweep(o, &r.door);
-  std::sort(r.options.delays_ms.begin(), r.options.delays_ms.end());
-  // An output folder that cannot be made is refused before the runs, not after them.
-  if (!out.empty()) fs::create_directories(out);
-  const auto start = std::chrono::steady_clock::now();
-  // The jobs, in the order of metrics.json: experiment, controller, passivity off/on, delay,
-  // trial; then the door study's runs. experiment -1: the door.
-  struct Job {
-    int experiment;
-    std::string controller;
-    bool pc;
-    double delay;
-    int trial;
-    std::string name;
-  };
-  std::vector<Job> jobs;
-  std::vector<double> periods;
-  for (size_t x = 0; x < r.experiments.size(); ++x) {
-    const ExperimentConfig& base = r.experiments[x];
-    periods.push_back(LoadScene(ModelPath(base.scene)).control_period);
-    if (o.logs && !out.empty()) fs::create_directories(fs::path(out) / "trials" / base.name);
+namespace {
+
+// The jobs, in the order of metrics.json: experiment, controller, passivity off/on, delay,
+// trial; then the door study's runs. experiment -1: the door.
+struct DelayJob {
+  int experiment;
+  std::string controller;
+  bool pc;
+  double delay;
+  int trial;
+  std::string name;
+};
+
+std::vector<DelayJob> DelayJobs(const DelaySweepResult& planned) {
+  const DelaySweepOptions& o = planned.options;
+  std::vector<DelayJob> jobs;
+  for (size_t x = 0; x < planned.experiments.size(); ++x)
     for (const auto& c : o.controllers)
       for (const bool pc : o.passivity)
-        for (const double d : r.options.delays_ms)
+        for (const double d : o.delays_ms)
           for (int t = 0; t < o.trials; ++t)
-            jobs.push_back({static_cast<int>(x), c, pc, d, t, base.name + "/" + c + " PC " + OnOff(pc) + " " + Ms(d) + " t" + std::to_string(t)});
-  }
-  const double door_period = o.door ? LoadScene(ModelPath(r.door.scene)).control_period : 0.0;
+            jobs.push_back({static_cast<int>(x), c, pc, d, t,
+                            planned.experiments[x].name + "/" + c + " PC " + OnOff(pc) + " " + Ms(d) + " t" + std::to_string(t)});
   if (o.door)
     for (const auto& c : o.controllers)
       for (const bool pc : o.passivity)
         for (const double d : kDoorDelaysMs) jobs.push_back({-1, c, pc, d, 0, "door/" + c + " PC " + OnOff(pc) + " " + Ms(d)});
+  return jobs;
+}
+
+}  // namespace
+
+DelaySweepResult PlanDelaySweep(const DelaySweepOptions& o) {
+  DelaySweepResult r;
+  r.options = o;
+  r.experiments = PrepareDelaySweep(o, &r.door);
+  std::sort(r.options.delays_ms.begin(), r.options.delays_ms.end());
+  return r;
+}
+
+std::vector<std::string> DelaySweepJobNames(const DelaySweepResult& planned) {
   std::vector<std::string> names;
-  for (const Job& j : jobs) names.push_back(j.name);
+  for (const DelayJob& j : DelayJobs(planned)) names.push_back(j.name);
+  return names;
+}
+
+DelaySweepResult RunDelaySweep(const DelaySweepOptions& o, const std::string& out,
+                               const std::function<void(int, int, const std::string&)>& progress, const Parallel& parallel) {
+  DelaySweepResult r = PlanDelaySweep(o);
+  // An output folder that cannot be made is refused before the runs, not after them.
+  if (!out.empty()) fs::create_directories(out);
+  const auto start = std::chrono::steady_clock::now();
+  using Job = DelayJob;
+  const std::vector<Job> jobs = DelayJobs(r);
+  std::vector<double> periods;
+  for (const ExperimentConfig& base : r.experiments) {
+    periods.push_back(LoadScene(ModelPath(base.scene)).control_period);
+    if (o.logs && !out.empty()) fs::create_directories(fs::path(out) / "trials" / base.name);
+  }
+  const double door_period = o.door ? LoadScene(ModelPath(r.door.scene)).control_period : 0.0;
+  const std::vector<std::string> names = DelaySweepJobNames(r);
   const std::vector<int> selected = ShardJobs(static_cast<int>(jobs.size()), parallel.shard);
   std::vector<DelayRun> runs(jobs.size());
   RunJobs(names, selected, parallel.workers, [&](int i) {
@@ -578,8 +601,11 @@ std::string DelaySweepReport(const json& j, bool plots) {
 }
 
 std::string WriteDelaySweepReport(const std::string& out, const DelaySweepResult& r) {
+  return WriteDelaySweepReport(out, DelaySweepMetrics(r));
+}
+
+std::string WriteDelaySweepReport(const std::string& out, const json& j) {
   fs::create_directories(out);
-  const json j = DelaySweepMetrics(r);
   const std::string metrics_file = (fs::path(out) / "metrics.json").string();
   WriteFileAtomically(metrics_file, j.dump(1) + "\n");
   {

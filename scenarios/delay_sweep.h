@@ -96,6 +96,13 @@ struct DelaySweepResult {
 /// what it expects and what it found.
 std::vector<ExperimentConfig> PrepareDelaySweep(const DelaySweepOptions& options, DoorStudyConfig* door = nullptr);
 
+/// PrepareDelaySweep's experiments and door study with the options (delays sorted) as
+/// RunDelaySweep runs them; no runs.
+DelaySweepResult PlanDelaySweep(const DelaySweepOptions& options);
+/// The sweep's jobs, one per run, in the order of metrics.json: "<experiment>/<controller> PC
+/// <off|on> <delay> ms t<trial>", then "door/<controller> PC <off|on> <delay> ms".
+std::vector<std::string> DelaySweepJobNames(const DelaySweepResult& planned);
+
 /// Runs the grid: experiment, controller, passivity off/on, delay, trial (then the door study),
 /// one job per run, on `parallel.workers` threads; the runs are in that order whatever the
 /// number of workers. Writes the trial logs under `out`/trials/ if options.logs.
@@ -111,5 +118,8 @@ std::string DelaySweepReport(const nlohmann::json& metrics, bool plots);
 /// metrics.json, delay_sweep.csv, the figures (matplotlib) and report.md in `out`. Returns a
 /// note about the plots (empty when drawn).
 std::string WriteDelaySweepReport(const std::string& out, const DelaySweepResult& result);
+/// The same from the metrics (a merge of shards: DelaySweepMetrics of the plan with the shards'
+/// runs).
+std::string WriteDelaySweepReport(const std::string& out, const nlohmann::json& metrics);
 
 }  // namespace s4c::scenarios

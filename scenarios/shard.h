@@ -20,7 +20,7 @@
 namespace s4c::scenarios {
 
 /// The commands `s4c merge` combines (and that accept --shard).
-inline const std::vector<std::string> kShardedCommands{"evaluate", "sweep", "door-sweep"};
+inline const std::vector<std::string> kShardedCommands{"evaluate", "sweep", "door-sweep", "delay-sweep"};
 
 /// A double as shard.json keeps it, and back: exact, non-finite values as strings.
 nlohmann::json ExactNumber(double v);

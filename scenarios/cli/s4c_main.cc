@@ -761,12 +761,15 @@ int MergeDoorSweep(const std::vector<ShardManifest>& shards, const std::string& 
   return 0;
 }
 
+int MergeDelaySweep(const std::vector<ShardManifest>& shards, const std::string& out);
+
 int Merge(const std::vector<std::string>& dirs, const std::string& out) {
   const std::vector<ShardManifest> shards = ReadShards(dirs);
   const std::string& command = shards.front().command;
   if (command == "evaluate") return MergeEvaluate(shards, out);
   if (command == "sweep") return MergeSweep(shards, out);
   if (command == "door-sweep") return MergeDoorSweep(shards, out);
+  if (command == "delay-sweep") return MergeDelaySweep(shards, out);
   std::string supported;
   for (const auto& c : kShardedCommands) supported += (supported.empty() ? "" : ", ") + c;
   throw ConfigError("merge: " + shards.front().dir + " is a shard of `s4c " + command + "`, which merge does not combine (it combines " +
@@ -780,7 +783,7 @@ struct DelaySweepArgs {
               passivity = "off,on", out = "results/delay_sweep";
 };
 
-int DelaySweep(DelaySweepArgs a, const JobArgs& jobs = {}) {
+DelaySweepOptions ResolveDelaySweep(DelaySweepArgs a) {
   DelaySweepOptions& o = a.options;
   o.delays_ms = ParseNumbers(a.delays, "--delays", limits::kMaxSweepValues);
   o.controllers = SplitList(a.controllers);
@@ -789,17 +792,88 @@ int DelaySweep(DelaySweepArgs a, const JobArgs& jobs = {}) {
     if (word != "off" && word != "on") throw ConfigError("--passivity: expected off, on or off,on, found '" + word + "'");
     o.passivity.push_back(word == "on");
   }
+  return o;
+}
+
+json DelaySweepOptionsJson(const DelaySweepArgs& a) {
+  const DelaySweepOptions& o = a.options;
+  return {{"free", o.free_scenario}, {"contact", o.contact_scenario}, {"door_scenario", o.door_scenario},
+          {"delays", a.delays},      {"jitter", o.jitter_ms},          {"loss", o.loss},
+          {"controllers", a.controllers}, {"passivity", a.passivity},  {"trials", o.trials},
+          {"magnitude", o.magnitude}, {"duration", o.duration},        {"door", o.door},
+          {"door_duration", o.door_duration}, {"logs", o.logs}};
+}
+
+DelaySweepArgs DelaySweepArgsFromJson(const json& j) {
+  DelaySweepArgs a;
+  DelaySweepOptions& o = a.options;
+  o.free_scenario = j.value("free", o.free_scenario);
+  o.contact_scenario = j.value("contact", o.contact_scenario);
+  o.door_scenario = j.value("door_scenario", o.door_scenario);
+  a.delays = j.value("delays", a.delays);
+  o.jitter_ms = j.value("jitter", o.jitter_ms);
+  o.loss = j.value("loss", o.loss);
+  a.controllers = j.value("controllers", a.controllers);
+  a.passivity = j.value("passivity", a.passivity);
+  o.trials = j.value("trials", o.trials);
+  o.magnitude = j.value("magnitude", o.magnitude);
+  o.duration = j.value("duration", o.duration);
+  o.door = j.value("door", o.door);
+  o.door_duration = j.value("door_duration", o.door_duration);
+  o.logs = j.value("logs", o.logs);
+  return a;
+}
+
+json DelaySweepConfiguration(const DelaySweepResult& planned, const json& options) {
+  json settings = DelaySweepMetrics(planned);
+  settings.erase("wall_seconds");
+  std::vector<std::string> files;
+  for (auto& e : settings["experiments"]) {
+    files.push_back(e.value("file", ""));
+    e.erase("file");  // where it resolved on this host; its bytes are hashed
+  }
+  return Configuration("delay-sweep", options, settings, files, DelaySweepJobNames(planned));
+}
+
+int DelaySweep(DelaySweepArgs a, const JobArgs& jobs = {}) {
+  const DelaySweepOptions o = ResolveDelaySweep(a);
   // RunDelaySweep checks every option against the files before the first run.
   const Parallel parallel = jobs.Resolve();
   Progress progress("delay-sweep");
   const DelaySweepResult r = RunDelaySweep(o, a.out, progress.Steps(), parallel);
   progress.Finish();
+  if (!parallel.shard.whole()) {
+    const json runs = DelaySweepMetrics(r)["runs"];
+    const std::vector<json> results(runs.begin(), runs.end());
+    const json options = DelaySweepOptionsJson(a);
+    const std::vector<std::string> names = DelaySweepJobNames(r);
+    WriteShard(a.out, "delay-sweep", options, DelaySweepConfiguration(PlanDelaySweep(o), options), parallel,
+               static_cast<int>(names.size()), names, results, r.wall_seconds);
+    return 0;
+  }
   const std::string note = WriteDelaySweepReport(a.out, r);
   if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
   int unstable[2] = {0, 0}, runs[2] = {0, 0};
   for (const DelayRun& run : r.runs) ++runs[run.point.passivity], unstable[run.point.passivity] += !run.stable;
   std::printf("delay sweep: %zu runs in %.1f s; unstable with the passivity controller off %d of %d, on %d of %d; wrote %s/report.md\n",
               r.runs.size(), r.wall_seconds, unstable[0], runs[0], unstable[1], runs[1], a.out.c_str());
+  return 0;
+}
+
+// The shards' runs are the entries of metrics.json's "runs" as each shard computed them; the
+// rest of metrics.json comes from the plan, so the report stage sees what an unsharded run has.
+int MergeDelaySweep(const std::vector<ShardManifest>& shards, const std::string& out) {
+  const DelaySweepArgs a = DelaySweepArgsFromJson(shards.front().options);
+  const DelaySweepResult planned = PlanDelaySweep(ResolveDelaySweep(a));
+  CheckShardsMatch(shards, DelaySweepConfiguration(planned, shards.front().options));
+  json metrics = DelaySweepMetrics(planned);
+  metrics["wall_seconds"] = LongestShard(shards);
+  metrics["runs"] = MergedResults(shards);
+  CopyShardFiles(shards, "trials", out);
+  const std::string note = WriteDelaySweepReport(out, metrics);
+  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+  std::printf("merged %zu shards of delay-sweep (%zu runs); wrote %s/report.md\n", shards.size(), metrics["runs"].size(),
+              out.c_str());
   return 0;
 }
 
@@ -1164,12 +1238,12 @@ int main(int argc, char** argv) {
   delay_sweep->add_option("--door-duration", ds.options.door_duration, "door run length [s] (0: the file's)")->capture_default_str();
   delay_sweep->add_flag("--logs", ds.options.logs, "also write every trial's log (CSV) under <out>/trials/");
   delay_sweep->add_option("--out", ds.out, "results folder")->capture_default_str();
-  delay_sweep_jobs.Add(delay_sweep, false);
+  delay_sweep_jobs.Add(delay_sweep, true);
   delay_sweep->footer(
       "Every run raises both sides' link_policy.max_delay to 1 s, so that the sides run the law at any delay instead "
       "of holding. Writes metrics.json, delay_sweep.csv, report.md and delay_sweep_<experiment>.png (docs/delay.md).");
   CLI::App* merge = app.add_subcommand(
-      "merge", "combine the shard folders of one `--shard K/N` run (evaluate, sweep, door-sweep) into its results");
+      "merge", "combine the shard folders of one `--shard K/N` run (evaluate, sweep, door-sweep, delay-sweep) into its results");
   std::string merge_out;
   std::vector<std::string> merge_dirs;
   merge->add_option("--out", merge_out, "results folder, as the unsharded run's --out")->required();

@@ -185,7 +185,7 @@ TEST(Parallel, EvaluateWritesTheSameFilesOnOneAndTwoWorkers) {
   fs::remove_all(dir);
 }
 
-TEST(Parallel, DelaySweepWritesTheSameFilesOnOneAndTwoWorkers) {
+TEST(Parallel, DelaySweepWritesTheSameFilesOnOneAndTwoWorkersAndAsShards) {
   const fs::path dir = TempDir("delay_j");
   // 2 experiments x 2 controllers x passivity off, on at 20 ms; 3.5 s: the shortest trial whose
   // steady window starts after the weight is hung on.
@@ -197,6 +197,16 @@ TEST(Parallel, DelaySweepWritesTheSameFilesOnOneAndTwoWorkers) {
   EXPECT_EQ(Metrics(dir / "j1"), Metrics(dir / "j2"));
   EXPECT_EQ(Read(dir / "j1" / "delay_sweep.csv"), Read(dir / "j2" / "delay_sweep.csv"));
   EXPECT_EQ(ExpectSameFiles(dir / "j1", dir / "j2", "trials"), 8);
+  // And as two shards, merged.
+  for (const char* k : {"1", "2"}) {
+    const auto r = RunS4c(args + " -j 1 --shard " + k + "/2 --out " + (dir / ("d" + std::string(k))).string());
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  const auto merged = RunS4c("merge --out " + (dir / "merged").string() + " " + (dir / "d1").string() + " " + (dir / "d2").string());
+  ASSERT_EQ(merged.code, 0) << merged.out;
+  EXPECT_EQ(Metrics(dir / "j1"), Metrics(dir / "merged"));
+  EXPECT_EQ(Read(dir / "j1" / "delay_sweep.csv"), Read(dir / "merged" / "delay_sweep.csv"));
+  EXPECT_EQ(ExpectSameFiles(dir / "j1", dir / "merged", "trials"), 8);
   fs::remove_all(dir);
 }
 
@@ -298,11 +308,12 @@ TEST(Parallel, MergeRefusesShardsThatDoNotAddUp) {
   // Shards of a command merge does not combine.
   for (const char* d : {"a1", "a2"}) {
     json j = json::parse(std::ifstream(dir / d / "shard.json"));
-    j["command"] = "delay-sweep";
+    j["command"] = "door";
     fs::create_directories(dir / (std::string("x") + d));
     std::ofstream(dir / (std::string("x") + d) / "shard.json") << j.dump();
   }
-  expect(merge({"xa1", "xa2"}), "a shard of `s4c delay-sweep`, which merge does not combine (it combines evaluate, sweep, door-sweep)");
+  expect(merge({"xa1", "xa2"}),
+         "a shard of `s4c door`, which merge does not combine (it combines evaluate, sweep, door-sweep, delay-sweep)");
   EXPECT_EQ(merge({"a1", "a2"}).code, 0);
   fs::remove_all(dir);
 }

@@ -1,10 +1,12 @@
 add_library(s4c_sim
   mjcf_from_urdf.cc
   world.cc
+  physics_profile.cc
   door.cc
   door_hand.cc
   video_writer.cc
   offscreen_renderer.cc
+  png_writer.cc
 )
 add_library(s4c::sim ALIAS s4c_sim)
 target_link_libraries(s4c_sim

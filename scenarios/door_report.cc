@@ -7,10 +7,12 @@
 #include <s4c/scenarios/settings.h>
 #include <s4c/sim/video_writer.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
 namespace s4c::scenarios {
@@ -39,7 +41,7 @@ const Table kTables[] = {
 }  // namespace
 
 DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& out, bool render,
-                             const std::function<void(double, const std::string&)>& progress) {
+                             const std::function<void(double, const std::string&)>& progress, const Parallel& parallel) {
   DoorStudyResult r;
   r.render = render;
   const auto start = std::chrono::steady_clock::now();
@@ -51,20 +53,46 @@ DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& o
     request.video = sim::VideoWriter::Available();
     if (!request.video) r.render_note = "ffmpeg not found: PNG key frames only, no videos";
   }
-  int done = 0;
-  const int total = static_cast<int>(config.settings.controllers.size());
-  for (const auto& c : config.settings.controllers) {
-    if (progress) progress(static_cast<double>(done) / total, c);
-    const DoorLog log = RunDoorTrial(config, c, request, [&](double f) {
-      if (progress) progress((done + f) / total, c + ", t = " + std::to_string(static_cast<int>(f * config.duration)) + " s");
+  const std::vector<std::string>& controllers = config.settings.controllers;
+  const int total = static_cast<int>(controllers.size());
+  const std::vector<int> selected = ShardJobs(total, parallel.shard);
+  std::vector<DoorLog> runs(controllers.size());  // the log itself is dropped once written and scored
+  std::vector<DoorMetrics> metrics(controllers.size());
+  std::vector<double> end_times(controllers.size());
+  // Progress from inside each run, as it goes, and at its end: the share of the simulated time
+  // done over every run, one line at a time whichever worker reports.
+  std::mutex progress_mutex;
+  std::vector<double> fraction(controllers.size(), 0.0);
+  auto report = [&](int i, double f, const std::string& label) {
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    fraction[static_cast<size_t>(i)] = f;
+    double sum = 0;
+    for (const int k : selected) sum += fraction[static_cast<size_t>(k)];
+    progress(sum / static_cast<double>(std::max<size_t>(1, selected.size())), label);
+  };
+  RunJobs(controllers, selected, parallel.workers, [&](int i) {
+    const std::string& c = controllers[static_cast<size_t>(i)];
+    DoorLog log = RunDoorTrial(config, c, request, [&, i](double f) {
+      report(i, f, c + ", t = " + std::to_string(static_cast<int>(f * config.duration)) + " s");
     });
     log.WriteCsv((trials / (c + ".csv")).string());
-    r.metrics.push_back(ScoreDoor(config, log));
+    metrics[static_cast<size_t>(i)] = ScoreDoor(config, log);
+    end_times[static_cast<size_t>(i)] = log.end_time();
+    log.log = Log();
+    runs[static_cast<size_t>(i)] = std::move(log);
+  }, [&](int, int, const std::string& name) {
+    const auto at = std::find(controllers.begin(), controllers.end(), name.substr(0, name.find(": FAILED")));
+    report(at == controllers.end() ? 0 : static_cast<int>(at - controllers.begin()), 1.0, name);
+  });
+  for (const int i : selected) {
+    const std::string& c = controllers[static_cast<size_t>(i)];
+    const DoorLog& log = runs[static_cast<size_t>(i)];
+    r.metrics.push_back(metrics[static_cast<size_t>(i)]);
     for (const auto& [event, file] : log.key_frames) r.key_frames.push_back({c, event, fs::relative(file, out).string()});
     if (!log.video.empty()) r.videos[c] = fs::relative(log.video, out).string();
-    r.simulated_seconds += log.end_time();
+    r.simulated_seconds += end_times[static_cast<size_t>(i)];
     r.door = log.door;
-    ++done;
   }
   if (progress) progress(1.0, "done");
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

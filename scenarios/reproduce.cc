@@ -7,6 +7,7 @@
 #include <s4c/scenarios/evaluation.h>
 #include <s4c/scenarios/format.h>
 #include <s4c/scenarios/identification_report.h>
+#include <s4c/scenarios/jobs.h>
 #include <s4c/scenarios/parameter_file.h>
 #include <s4c/scenarios/progress.h>
 #include <s4c/scenarios/settings.h>
@@ -53,27 +54,50 @@ Part Earlier(const fs::path& root, const std::string& file) {
   return p;
 }
 
-// Both arms with the model terms `terms`: parameter files into `params`, the report into `dir`.
-json Identify(const std::string& terms, const fs::path& params, const fs::path& dir, const std::string& step) {
-  std::vector<IdentificationResult> results;
-  std::vector<std::string> files;
+// Both arms with the model terms of each of `term_sets`: parameter files into `params`, the
+// report of term set i into dirs[i]; returns each report's metrics. The identifications run as
+// jobs on `workers` threads, each in a World of its own. The excitation optimizer and the
+// feasible estimate stop on their evaluation counts long before their wall-time budgets (45 s
+// and 10 s, against 1-2 s taken), so the results do not depend on the number of workers; the
+// reports give each optimizer's evaluations and seconds.
+std::vector<json> Identify(const std::vector<std::string>& term_sets, const fs::path& params,
+                           const std::vector<fs::path>& dirs, const std::string& step, int workers) {
   const std::vector<std::string> arms{"leader", "follower"};
-  for (size_t i = 0; i < arms.size(); ++i) {
-    IdentificationConfig c;
-    c.scene = "scenes/teleop.yaml";
-    c.arm = arms[i];
-    c.regressor = ParseRegressorOptions(terms);
-    Progress progress(step + " " + terms + " " + arms[i]);
-    results.push_back(RunIdentification(c, [&](double fraction, const std::string& stage) { progress.Update(fraction, stage); }));
-    progress.Finish();
-    const std::string suffix = results.back().regressor_options.coulomb ? "_coulomb" : "";
-    const std::string file = (params / (arms[i] + suffix + ".yaml")).string();
-    WriteParameterFile(file, results.back());
-    files.push_back(file);
+  std::vector<std::string> names;
+  for (const auto& terms : term_sets)
+    for (const auto& arm : arms) names.push_back(terms + " " + arm);
+  std::vector<IdentificationResult> results(names.size());
+  std::vector<int> all(names.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  Progress progress(step);
+  RunJobs(
+      names, all, workers,
+      [&](int i) {
+        IdentificationConfig c;
+        c.scene = "scenes/teleop.yaml";
+        c.arm = arms[i % arms.size()];
+        c.regressor = ParseRegressorOptions(term_sets[i / arms.size()]);
+        results[i] = RunIdentification(c);
+      },
+      progress.Steps());
+  progress.Finish();
+  std::vector<json> metrics;
+  for (std::size_t t = 0; t < term_sets.size(); ++t) {
+    std::vector<IdentificationResult> set;
+    std::vector<std::string> files;
+    for (std::size_t a = 0; a < arms.size(); ++a) {
+      const IdentificationResult& r = results[t * arms.size() + a];
+      const std::string suffix = r.regressor_options.coulomb ? "_coulomb" : "";
+      const std::string file = (params / (arms[a] + suffix + ".yaml")).string();
+      WriteParameterFile(file, r);
+      files.push_back(file);
+      set.push_back(r);
+    }
+    const std::string note = WriteIdentificationReport(dirs[t].string(), set, files);
+    if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
+    metrics.push_back(ReadJson(dirs[t] / "metrics.json"));
   }
-  const std::string note = WriteIdentificationReport(dir.string(), results, files);
-  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
-  return ReadJson(dir / "metrics.json");
+  return metrics;
 }
 
 std::string Provenance(const Part& p) {
@@ -109,12 +133,13 @@ int Reproduce(const ReproduceOptions& o) {
       say("identification: reusing " + params.string() + " (--reidentify to run it again)");
     } else {
       fs::create_directories(params);
-      say("identification, viscous friction (the paper's model, Table I)");
-      identify.metrics = Identify("viscous", params, root / "identify", label("identify"));
-      identify.this_run = true;
-      say("identification, viscous and Coulomb friction (the controllers keep its viscous part)");
-      coulomb.metrics = Identify("viscous,coulomb", params, root / "identify" / "coulomb", label("identify"));
-      coulomb.this_run = true;
+      say("identification of both arms with viscous friction (the paper's model, Table I), and with viscous and "
+          "Coulomb friction (the controllers keep its viscous part)");
+      const std::vector<json> m = Identify({"viscous", "viscous,coulomb"}, params,
+                                           {root / "identify", root / "identify" / "coulomb"}, label("identify"), o.workers);
+      identify.metrics = m[0];
+      coulomb.metrics = m[1];
+      identify.this_run = coulomb.this_run = true;
     }
   }
   const bool own = fs::exists(params / "leader_coulomb.yaml") && fs::exists(params / "follower_coulomb.yaml");

@@ -77,15 +77,17 @@ Outcome RunOnSmallDisk(const std::string& args, int free_kb) {
   return o;
 }
 
-// The file named in "s4c: error: <path>: ..." relative to the tmpfs, or "".
+// The first file named after "s4c: error: ", relative to the tmpfs, or "": "s4c: error: <path>:
+// ...", or a command of many jobs listing each failed job as "  <job>: <path>: ...".
 std::string FailedFile(const std::string& out) {
   const std::string tag = "s4c: error: ";
   const size_t at = out.find(tag);
   if (at == std::string::npos) return "";
   const std::string rest = out.substr(at + tag.size());
   const size_t out_dir = rest.find("/out/");
-  const size_t colon = rest.find(':');
-  if (out_dir == std::string::npos || colon == std::string::npos || out_dir > colon) return "";
+  if (out_dir == std::string::npos) return "";
+  const size_t colon = rest.find(':', out_dir);
+  if (colon == std::string::npos || rest.find('\n', out_dir) < colon) return "";
   return rest.substr(out_dir + 1, colon - out_dir - 1);
 }
 

@@ -52,12 +52,19 @@ operator:                # the hand (sim/door_hand.h); values are assumptions fr
     - {name: push_wide, position: [1.55, -0.12, 0.50], time: 2.5, hold: 0.5}
     - {name: through,   position: [1.68, -0.59, 0.44], time: 3.0, hold: 1.0}
     - {name: sweep,     position: [1.78, -0.46, 0.46], time: 3.0, hold: 2.0}
-render:
-  camera: door           # key frames and video (door, door_far_side, door_top: models/scenes/door.xml)
-  also: [door_far_side]  # more key frames: the doorway seen from the far side
+render:                  # cameras: door, door_far_side, door_top, door_handle, door_contact (models/scenes/door.xml)
+  camera: door           # the video, and key frames of events not listed under key_frames
+  also: [door_far_side]  # more cameras for those key frames
+  key_frames:            # cameras per event, the first one's file <controller>_<event>.png
+    approach: [door_handle, door]  # the tool reaching the lever (the far side's view is the door's back)
+    handle: [door_handle, door]    # the lever pressed, the latch released
+    contact: [door_contact, door_top]  # the closing panel on the forearm (the door camera's jamb hides it)
+    open: [door, door_top]
+    end: [door, door_far_side]
   width: 640
   height: 480
   fps: 25
+  overlay: true          # time, hand-plan phase and controller written on each frame
 sweep:                   # s4c door-sweep: the operator grid and the force-feedback gains searched
   stiffness: [300.0, 650.0, 1000.0]  # N/m, the range of operator.stiffness above
   damping: [5.0, 27.5, 50.0]         # N s/m

@@ -103,6 +103,22 @@ void DoorStudyConfig::Validate() const {
                        "expected an even size of 16 to " + std::to_string(max) + " px, found " + std::to_string(*v));
   if (!(render.fps > 0) || render.fps > 100)
     throw FieldError(&render.fps, "render.fps", "expected 0 < fps <= 100, found " + FormatNumber(render.fps));
+  for (const auto& [event, cameras] : render.key_frames.Events())
+    for (size_t i = 0; i < cameras->size(); ++i)
+      for (size_t k = 0; k < i; ++k)
+        if ((*cameras)[k] == (*cameras)[i])
+          throw FieldError(cameras, std::string("render.key_frames.") + event,
+                           "camera '" + (*cameras)[i] + "' is listed twice (its key frame would be written twice)",
+                           static_cast<int>(i));
+}
+
+std::vector<std::string> DoorRenderConfig::CamerasOf(const std::string& event) const {
+  for (const auto& [name, cameras] : key_frames.Events())
+    if (event == name && !cameras->empty()) return *cameras;
+  std::vector<std::string> cameras{camera};
+  for (const auto& c : also)
+    if (c != camera) cameras.push_back(c);
+  return cameras;
 }
 
 DoorStudyConfig LoadDoorStudy(const std::string& path) {
@@ -115,6 +131,9 @@ DoorStudyConfig LoadDoorStudy(const std::string& path) {
   std::vector<SceneName> cameras{{c.render.camera, &c.render.camera, "render.camera"}};
   for (size_t i = 0; i < c.render.also.size(); ++i)
     cameras.push_back({c.render.also[i], &c.render.also, "render.also", static_cast<int>(i)});
+  for (const auto& [event, list] : c.render.key_frames.Events())
+    for (size_t i = 0; i < list->size(); ++i)
+      cameras.push_back({(*list)[i], list, std::string("render.key_frames.") + event, static_cast<int>(i)});
   doc.Validate([&] { ValidateAgainstScene(c.settings, c.scene, {{c.hand.hand_link, &c.hand.hand_link, "operator.hand_link"}}, cameras); });
   return c;
 }

@@ -62,6 +62,7 @@ DoorStudyResult RunDoorStudy(const DoorStudyConfig& config, const std::string& o
     r.metrics.push_back(ScoreDoor(config, log));
     for (const auto& [event, file] : log.key_frames) r.key_frames.push_back({c, event, fs::relative(file, out).string()});
     if (!log.video.empty()) r.videos[c] = fs::relative(log.video, out).string();
+    if (render) r.render_stats[c] = log.render_stats;
     r.simulated_seconds += log.end_time();
     r.door = log.door;
     ++done;
@@ -98,6 +99,19 @@ json DoorStudyMetrics(const DoorStudyConfig& c, const DoorStudyResult& r) {
   j["key_frames"] = json::array();
   for (const auto& k : r.key_frames) j["key_frames"].push_back({{"controller", k.controller}, {"event", k.event}, {"file", k.file}});
   j["videos"] = r.videos;
+  for (const auto& [controller, s] : r.render_stats) {
+    // Seconds of the render worker's thread, and of the simulation's waiting for it.
+    j["render_times"][controller] = {{"stills", s.stills},
+                                     {"video_frames", s.video_frames},
+                                     {"kinematics", s.kinematics},
+                                     {"scene", s.renderer.scene},
+                                     {"draw", s.renderer.draw},
+                                     {"read", s.renderer.read},
+                                     {"png", s.png},
+                                     {"video", s.video},
+                                     {"queue_full_waits", s.waits},
+                                     {"queue_full_seconds", s.waited}};
+  }
   for (const auto& m : r.metrics) {
     json& jm = j["controllers"][m.controller];
     for (const Table& t : kTables) {
@@ -237,6 +251,33 @@ std::string DoorReport(const json& j, const PaperClaims& paper, bool plots) {
   }
   if (!j.value("render", false)) md << "Renders were off for this run (`--no-render`): no key frames or videos.\n\n";
   if (!j.value("render_note", "").empty()) md << "Note: " << j.value("render_note", "") << ".\n\n";
+  if (j.contains("render_times")) {
+    // Per frame on the render worker's thread, summed over the controllers.
+    double frames = 0, scene = 0, draw = 0, read = 0, png = 0, video = 0, waited = 0;
+    int stills = 0, video_frames = 0, waits = 0;
+    for (const auto& [c, t] : j["render_times"].items()) {
+      (void)c;
+      stills += t.value("stills", 0);
+      video_frames += t.value("video_frames", 0);
+      scene += t.value("kinematics", 0.0) + t.value("scene", 0.0);
+      draw += t.value("draw", 0.0);
+      read += t.value("read", 0.0);
+      png += t.value("png", 0.0);
+      video += t.value("video", 0.0);
+      waits += t.value("queue_full_waits", 0);
+      waited += t.value("queue_full_seconds", 0.0);
+    }
+    frames = stills + video_frames;
+    if (frames > 0) {
+      const auto ms = [&](double seconds) { return Num(1000 * seconds / frames, 3); };
+      md << "Renders (on a worker thread beside the simulation): " << stills << " key frames and " << video_frames
+         << " video frames, per frame " << ms(scene) << " ms building the scene, " << ms(draw) << " ms drawing, "
+         << ms(read) << " ms reading back";
+      if (stills > 0) md << ", " << Num(1000 * png / stills, 3) << " ms per PNG";
+      if (video_frames > 0) md << ", " << Num(1000 * video / video_frames, 3) << " ms per frame into ffmpeg";
+      md << "; the simulation waited " << Num(waited, 3) << " s in all for a full queue (" << waits << " times).\n\n";
+    }
+  }
   md << "Wall time: " << Num(JsonDouble(j, "wall_seconds")) << " s for " << Num(JsonDouble(j, "simulated_seconds"))
      << " simulated seconds.\n";
   return md.str();

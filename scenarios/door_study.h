@@ -21,6 +21,7 @@
 #include <s4c/scenarios/experiments.h>
 #include <s4c/sim/door.h>
 #include <s4c/sim/door_hand.h>
+#include <s4c/sim/render_worker.h>
 
 #include <nlohmann/json.hpp>
 
@@ -60,18 +61,47 @@ struct OperatorConfig : sim::HandConfig {
   }
 };
 
+/// The scene cameras of each key frame's event (render.key_frames); an event left empty is
+/// rendered from render.camera and render.also. The first camera's file is
+/// <controller>_<event>.png, the others' <controller>_<event>_<camera>.png.
+struct KeyFrameCameras {
+  std::vector<std::string> approach;  ///< the tool reaches the first waypoint
+  std::vector<std::string> handle;    ///< the latch releases
+  std::vector<std::string> contact;   ///< the upper arm or forearm first touches something
+  std::vector<std::string> open;      ///< the door passes open_angle
+  std::vector<std::string> end;       ///< the run's last state
+  /// The events in the order a run meets them, with their camera lists.
+  std::vector<std::pair<const char*, const std::vector<std::string>*>> Events() const {
+    return {{"approach", &approach}, {"handle", &handle}, {"contact", &contact}, {"open", &open}, {"end", &end}};
+  }
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("approach", &approach);
+    a->Visit("handle", &handle);
+    a->Visit("contact", &contact);
+    a->Visit("open", &open);
+    a->Visit("end", &end);
+  }
+};
+
 struct DoorRenderConfig {
-  std::string camera = "door";        ///< key frames and the video
-  std::vector<std::string> also;      ///< more cameras for the key frames only
+  std::string camera = "door";        ///< the video, and key frames of events without their own cameras
+  std::vector<std::string> also;      ///< more cameras for those key frames
+  KeyFrameCameras key_frames;         ///< cameras per event (empty: camera, then also)
   int width = 640, height = 480;
   double fps = 25.0;
+  bool overlay = true;                ///< time, phase and controller written on each frame
+  /// The cameras of `event`'s key frames: its key_frames list, else camera and also.
+  std::vector<std::string> CamerasOf(const std::string& event) const;
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit("camera", &camera);
     a->Visit("also", &also);
+    a->Visit("key_frames", &key_frames);  // event: [cameras]
     a->Visit("width", &width);    // [px], even
     a->Visit("height", &height);  // [px], even
     a->Visit("fps", &fps);        // of the video
+    a->Visit("overlay", &overlay);
   }
 };
 
@@ -152,6 +182,7 @@ struct DoorLog {
   FirstFault first_fault;  ///< the same first fault, as the run loop recorded it
   std::vector<std::pair<std::string, std::string>> key_frames;  ///< (event, PNG file) written
   std::string video;                                             ///< MP4 written, if any
+  sim::RenderWorkerStats render_stats;                           ///< where the rendering's time went
   std::string door;                                              ///< sim::Door::Describe()
   /// Simulated time of the last row [s] (0 for an empty log).
   double end_time() const { return log.rows() ? log.Value(log.Index("t"), log.rows() - 1) : 0.0; }
@@ -202,6 +233,7 @@ struct DoorMetrics {
 struct DoorRenderRequest {
   std::string out_dir;   ///< key frames <controller>_<event>.png and <controller>.mp4 go here
   bool video = true;     ///< also a video, when ffmpeg is available
+  bool threaded = true;  ///< render on a worker thread (false: on the simulation's, as a reference)
 };
 
 /// The plan's waypoints mapped to the leader's tool in the world frame. Throws ConfigError
@@ -242,6 +274,7 @@ struct DoorStudyResult {
   std::vector<KeyFrame> key_frames;          ///< written by this run
   std::map<std::string, std::string> videos; ///< controller -> MP4 written by this run (relative)
   std::string render_note;                   ///< e.g. "ffmpeg not found: PNG key frames only"
+  std::map<std::string, sim::RenderWorkerStats> render_stats;  ///< controller -> where its renders' time went
   std::string door;                          ///< the door as simulated (sim::Door::Describe())
   double wall_seconds = 0;
   double simulated_seconds = 0;

@@ -9,7 +9,7 @@
 #include <s4c/scenarios/memory.h>
 #include <s4c/scenarios/scenario_fields.h>
 #include <s4c/controller/io/yaml_fields.h>
-#include <s4c/sim/offscreen_renderer.h>
+#include <s4c/sim/render_worker.h>
 #include <s4c/sim/video_writer.h>
 
 #include <yaml-cpp/yaml.h>
@@ -210,15 +210,25 @@ class DoorHooks final : public LoopHooks {
       ch_.push_back(L.Index(name));
   }
 
-  /// Renders key frames and the video into `dir` (empty: none).
-  void EnableRendering(const std::string& dir, bool video) {
+  /// Renders key frames and the video into `dir` (empty: none), on a worker thread unless
+  /// `threaded` is false.
+  void EnableRendering(const std::string& dir, bool video, bool threaded) {
     dir_ = dir;
-    renderer_ = std::make_unique<sim::OffscreenRenderer>(world_.model(), config_.render.width, config_.render.height);
-    renderer_->Render(world_.data(), config_.render.camera);  // fails early on an unknown camera
-    for (const auto& c : config_.render.also) renderer_->Render(world_.data(), c);
+    sim::RenderWorkerOptions options;
+    options.width = config_.render.width;
+    options.height = config_.render.height;
+    options.threaded = threaded;
+    renders_ = std::make_unique<sim::RenderWorker>(world_.model(), options);
+    // Unknown cameras fail here, before the run, not at their first event.
+    sim::CheckCamera(world_.model(), config_.render.camera);
+    for (const auto& [event, cameras] : config_.render.key_frames.Events()) {
+      (void)cameras;
+      for (const auto& c : config_.render.CamerasOf(event)) sim::CheckCamera(world_.model(), c);
+    }
     if (video && sim::VideoWriter::Available()) {
       log_.video = (fs::path(dir) / (log_.controller + ".mp4")).string();
-      video_ = std::make_unique<sim::VideoWriter>(log_.video, config_.render.width, config_.render.height, config_.render.fps);
+      renders_->OpenVideo(log_.video, config_.render.fps);
+      video_ = true;
     }
   }
 
@@ -257,7 +267,7 @@ class DoorHooks final : public LoopHooks {
     SaturationFlags(system_.follower().saturated_joints(), system_.follower().dof(), &flags_);
     L.Set(ch_[18], flags_);
     passivity_.Record(system_, &L);
-    if (!renderer_ || error_) return;
+    if (!renders_ || error_) return;
     try {
       if (!approached_ && t_ >= plan_.ArrivalTime(0)) approached_ = true, KeyFrame("approach");
       if (!unlatched_ && !door_.latched()) unlatched_ = true, KeyFrame("handle");
@@ -265,7 +275,7 @@ class DoorHooks final : public LoopHooks {
       if (!touched_ && body > config_.contact_threshold) touched_ = true, KeyFrame("contact");
       if (!opened_ && door_.angle() >= config_.open_angle) opened_ = true, KeyFrame("open");
       if (video_ && t_ >= next_frame_) {
-        video_->Write(renderer_->Render(world_.data(), config_.render.camera));
+        renders_->SubmitFrame(world_.data(), config_.render.camera, Overlay(""));
         next_frame_ += 1.0 / config_.render.fps;
       }
     } catch (...) {
@@ -273,26 +283,53 @@ class DoorHooks final : public LoopHooks {
     }
   }
 
-  /// After the run: the last key frame, the video closed; rethrows a rendering error.
+  /// After the run: the last key frame, every queued frame written and the video closed;
+  /// rethrows a rendering error.
   void Finish() {
     Rethrow();
-    if (renderer_) KeyFrame("end");
-    if (video_) video_->Close();
+    if (!renders_) return;
+    KeyFrame("end");
+    renders_->Finish();
+    log_.render_stats = renders_->stats();
   }
   void Rethrow() const {
     if (error_) std::rethrow_exception(error_);
+    if (renders_) renders_->Rethrow();
   }
 
  private:
+  // The event's key frames from its cameras: the first named <controller>_<event>.png, the
+  // others <controller>_<event>_<camera>.png.
   void KeyFrame(const std::string& event) {
-    const std::string file = (fs::path(dir_) / (log_.controller + "_" + event + ".png")).string();
-    sim::WritePng(file, renderer_->Render(world_.data(), config_.render.camera));
-    log_.key_frames.emplace_back(event, file);
-    for (const auto& camera : config_.render.also) {
-      const std::string more = (fs::path(dir_) / (log_.controller + "_" + event + "_" + camera + ".png")).string();
-      sim::WritePng(more, renderer_->Render(world_.data(), camera));
-      log_.key_frames.emplace_back(event + " (" + camera + ")", more);
+    const std::vector<std::string> cameras = config_.render.CamerasOf(event);
+    for (size_t i = 0; i < cameras.size(); ++i) {
+      const std::string suffix = i == 0 ? "" : "_" + cameras[i];
+      const std::string file = (fs::path(dir_) / (log_.controller + "_" + event + suffix + ".png")).string();
+      renders_->SubmitStill(world_.data(), cameras[i], Overlay(event), file);
+      log_.key_frames.emplace_back(i == 0 ? event : event + " (" + cameras[i] + ")", file);
     }
+  }
+
+  // What a frame says about itself: simulated time, the hand plan's phase (the waypoint being
+  // approached or held), the controller and, on a key frame, its event.
+  sim::TextOverlay Overlay(const std::string& event) const {
+    sim::TextOverlay text;
+    if (!config_.render.overlay) return text;
+    const auto& waypoints = config_.hand.waypoints;
+    char time[32];
+    std::snprintf(time, sizeof time, "%.2f s", world_.time());
+    text.labels = "time\nphase\ncontroller";
+    text.values = std::string(time) + "\n" +
+                  (phase_ >= 0 && phase_ < static_cast<int>(waypoints.size())
+                       ? waypoints[static_cast<size_t>(phase_)].name + " (" + std::to_string(phase_ + 1) + "/" +
+                             std::to_string(waypoints.size()) + ")"
+                       : std::string("-")) +
+                  "\n" + log_.controller;
+    if (!event.empty()) {
+      text.labels += "\nkey frame";
+      text.values += "\n" + event;
+    }
+    return text;
   }
 
   const DoorStudyConfig& config_;
@@ -312,8 +349,8 @@ class DoorHooks final : public LoopHooks {
   sim::HandTarget target_;
   int phase_ = 0;
   std::string dir_;
-  std::unique_ptr<sim::OffscreenRenderer> renderer_;
-  std::unique_ptr<sim::VideoWriter> video_;
+  std::unique_ptr<sim::RenderWorker> renders_;
+  bool video_ = false;
   double next_frame_ = 0;
   bool approached_ = false, unlatched_ = false, touched_ = false, opened_ = false;
   std::exception_ptr error_;
@@ -348,7 +385,7 @@ DoorLog RunDoorTrial(const DoorStudyConfig& config, const std::string& controlle
   DoorHooks hooks(config, world, door, system, plan, hand, log);
   if (!render.out_dir.empty()) {
     fs::create_directories(render.out_dir);
-    hooks.EnableRendering(render.out_dir, render.video);
+    hooks.EnableRendering(render.out_dir, render.video, render.threaded);
   }
   const std::size_t every = static_cast<std::size_t>(std::lround(4.0 / world.control_period()));  // 4 s simulated
   const sim::SimArm& leader = world.arm("leader");

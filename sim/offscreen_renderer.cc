@@ -5,8 +5,10 @@
 #include <png.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -30,9 +32,20 @@ std::string CameraList(const mjModel* m) {
   return list;
 }
 
+// mjr_makeContext loads MuJoCo's OpenGL entry points into the library's own globals; renderers
+// created at once on several threads (a render worker per door run under -j) take turns there.
+std::mutex& ContextMutex() {
+  static std::mutex m;
+  return m;
+}
+
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
 }  // namespace
 
-OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height)
+OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height, const RenderPasses& passes)
     : model_(model), width_(width), height_(height) {
   if (model_ == nullptr) throw Error("OffscreenRenderer: model is null");
   const int offwidth = model_->vis.global.offwidth;
@@ -69,8 +82,20 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
   mjv_defaultOption(&option_);
   mjr_defaultContext(&context_);
   mjv_makeScene(model_, &scene_, kMaxGeom);
+  scene_.flags[mjRND_SHADOW] = passes.shadows;
+  scene_.flags[mjRND_REFLECTION] = passes.reflections;
+  scene_.flags[mjRND_SKYBOX] = passes.skybox;
+  std::unique_lock<std::mutex> lock(ContextMutex());
+  // mjr_makeContext sizes the shadow map from the model; a copy carries another size in.
+  mjModel* resized = nullptr;
+  if (passes.shadow_size > 0 && passes.shadow_size != model_->vis.quality.shadowsize) {
+    resized = mj_copyModel(nullptr, model_);
+    if (resized != nullptr) resized->vis.quality.shadowsize = passes.shadow_size;
+  }
   // mjr_makeContext reports GL failures through mju_error (which exits by default).
-  mjr_makeContext(model_, &context_, mjFONTSCALE_150);
+  mjr_makeContext(resized != nullptr ? resized : model_, &context_, mjFONTSCALE_150);
+  if (resized != nullptr) mj_deleteModel(resized);
+  lock.unlock();
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN) {
     mjr_freeContext(&context_);
@@ -96,20 +121,29 @@ void OffscreenRenderer::MakeCurrent() {
   }
 }
 
-Image OffscreenRenderer::Render(const mjData* data, const std::string& camera) {
-  const int cam_id = mj_name2id(model_, mjOBJ_CAMERA, camera.c_str());
-  if (cam_id < 0) {
+void CheckCamera(const mjModel* model, const std::string& camera) {
+  if (mj_name2id(model, mjOBJ_CAMERA, camera.c_str()) < 0) {
     throw Error("OffscreenRenderer::Render: the model has no camera '" + camera +
-                "'; its cameras are: " + CameraList(model_));
+                "'; its cameras are: " + CameraList(model));
   }
+}
+
+Image OffscreenRenderer::Render(const mjData* data, const std::string& camera, const TextOverlay& overlay) {
+  CheckCamera(model_, camera);
+  const auto t0 = std::chrono::steady_clock::now();
   MakeCurrent();
   camera_.type = mjCAMERA_FIXED;
-  camera_.fixedcamid = cam_id;
+  camera_.fixedcamid = mj_name2id(model_, mjOBJ_CAMERA, camera.c_str());
   // mjv_updateScene takes mjData* but only reads it (it fills the scene's geoms).
   mjv_updateScene(model_, const_cast<mjData*>(data), &option_, nullptr, &camera_, mjCAT_ALL,
                   &scene_);
+  const auto t1 = std::chrono::steady_clock::now();
   const mjrRect viewport{0, 0, width_, height_};
   mjr_render(viewport, &scene_, &context_);
+  if (!overlay.empty())
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay.labels.c_str(), overlay.values.c_str(), &context_);
+  glFinish();  // the draw's time is its own, not the read-back's
+  const auto t2 = std::chrono::steady_clock::now();
   mjr_readPixels(readback_.data(), nullptr, viewport, &context_);
 
   Image image;
@@ -121,6 +155,11 @@ Image OffscreenRenderer::Render(const mjData* data, const std::string& camera) {
     std::memcpy(image.rgb.data() + static_cast<size_t>(r) * row,
                 readback_.data() + static_cast<size_t>(height_ - 1 - r) * row, row);
   }
+  const auto t3 = std::chrono::steady_clock::now();
+  ++times_.frames;
+  times_.scene += Seconds(t0, t1);
+  times_.draw += Seconds(t1, t2);
+  times_.read += Seconds(t2, t3);
   return image;
 }
 

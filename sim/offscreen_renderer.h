@@ -15,6 +15,30 @@
 
 namespace s4c::sim {
 
+/// Text drawn over a frame's top-left corner in two columns (MuJoCo's overlay font): `labels`
+/// and `values`, lines separated by '\n' and paired by position. Empty: no overlay.
+struct TextOverlay {
+  std::string labels;
+  std::string values;
+  bool empty() const { return labels.empty() && values.empty(); }
+};
+
+/// Wall time a renderer spent per stage, summed over its frames [s] (steady clock).
+struct RenderTimes {
+  int frames = 0;
+  double scene = 0;  ///< mjv_updateScene: the abstract scene from the state
+  double draw = 0;   ///< mjr_render (with its shadow and reflection passes) and the overlay
+  double read = 0;   ///< mjr_readPixels and the flip to top-row-first
+};
+
+/// Which of MuJoCo's extra rendering passes a renderer draws (mjvScene::flags).
+struct RenderPasses {
+  bool shadows = true;     ///< shadow maps of the lights with castshadow (one extra pass per light)
+  bool reflections = true; ///< the floor's mirror image (materials with reflectance > 0): a second scene pass
+  bool skybox = true;      ///< the skybox texture behind the scene
+  int shadow_size = 0;     ///< shadow map size [px] (0: the model's <visual><quality shadowsize>)
+};
+
 /// An 8-bit RGB image: row-major, top row first, 3 bytes per pixel (size = 3 * width * height).
 struct Image {
   int width = 0;
@@ -31,12 +55,12 @@ class OffscreenRenderer {
   static constexpr int kMaxGeom = 2000;
 
   /// Creates the OSMesa context and MuJoCo's rendering context for `model` (which must outlive
-  /// the renderer), with a width x height pixel viewport. Throws s4c::Error if width or height
+  /// the renderer), with a width x height pixel viewport and the given passes. Throws s4c::Error if width or height
   /// is not positive or exceeds the model's offscreen buffer (<visual><global offwidth
   /// offheight>), if libEGL is loaded into the process (see above), or if the OSMesa context
   /// cannot be created or made current. A GL failure inside mjr_makeContext itself goes to
   /// mju_error (MuJoCo's handler), not to an exception.
-  OffscreenRenderer(const mjModel* model, int width, int height);
+  OffscreenRenderer(const mjModel* model, int width, int height, const RenderPasses& passes = {});
   ~OffscreenRenderer();
 
   OffscreenRenderer(const OffscreenRenderer&) = delete;
@@ -47,7 +71,10 @@ class OffscreenRenderer {
   /// Renders state `data` (of the constructor's model) as seen from the model camera named
   /// `camera`, returning a width x height image, top row first. Throws s4c::Error if the model
   /// has no camera of that name (the message lists the cameras it has). `data` is not modified.
-  Image Render(const mjData* data, const std::string& camera);
+  Image Render(const mjData* data, const std::string& camera, const TextOverlay& overlay = {});
+
+  /// Time spent so far, per stage.
+  const RenderTimes& times() const { return times_; }
 
   /// Viewport width in pixels.
   int Width() const { return width_; }
@@ -67,7 +94,11 @@ class OffscreenRenderer {
   mjvCamera camera_;
   mjvOption option_;
   mjrContext context_;
+  RenderTimes times_;
 };
+
+/// Throws s4c::Error (listing the model's cameras) unless `model` has a camera named `camera`.
+void CheckCamera(const mjModel* model, const std::string& camera);
 
 /// Writes `image` to `path` as an 8-bit RGB PNG. Throws s4c::Error naming the path if the file
 /// cannot be opened or written, or if the image's size and pixel count disagree. Not real-time

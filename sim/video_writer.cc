@@ -2,7 +2,9 @@
 
 #include <s4c/controller/common.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <iterator>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -14,17 +16,21 @@ namespace s4c::sim {
 
 bool VideoWriter::Available() { return std::system("command -v ffmpeg > /dev/null 2>&1") == 0; }
 
-VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
+VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps, const std::string& preset)
     : path_(path), temporary_(path + ".tmp." + std::to_string(::getpid())), width_(width), height_(height) {
   if (width <= 0 || height <= 0 || width % 2 || height % 2)
     throw Error(path + ": video size " + std::to_string(width) + "x" + std::to_string(height) +
                 ": H.264 needs positive even sizes");
   if (!(fps > 0)) throw Error(path + ": video frame rate must be > 0");
+  static const char* const kPresets[] = {"ultrafast", "superfast", "veryfast", "faster", "fast",
+                                         "medium",    "slow",      "slower",   "veryslow"};
+  if (std::find(std::begin(kPresets), std::end(kPresets), preset) == std::end(kPresets))
+    throw Error(path + ": unknown x264 preset '" + preset + "' (ultrafast, superfast, veryfast, faster, fast, medium, slow, slower, veryslow)");
   // A closed pipe must surface as an error from fwrite, not kill the process.
   std::signal(SIGPIPE, SIG_IGN);
   const std::string cmd = "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " + std::to_string(width) + "x" +
                           std::to_string(height) + " -r " + std::to_string(fps) +
-                          " -i - -an -c:v libx264 -pix_fmt yuv420p -crf 23 -movflags +faststart -f mp4 '" + temporary_ + "'";
+                          " -i - -an -c:v libx264 -preset " + preset + " -pix_fmt yuv420p -crf 23 -movflags +faststart -f mp4 '" + temporary_ + "'";
   pipe_ = popen(cmd.c_str(), "w");
   if (!pipe_) throw Error(path + ": cannot start ffmpeg");
 }

@@ -15,10 +15,12 @@ class VideoWriter {
  public:
   /// Whether an `ffmpeg` executable is on the PATH.
   static bool Available();
-  /// Starts ffmpeg writing `path` (H.264, yuv420p, `fps` frames per second) from width x height
-  /// RGB frames. Throws s4c::Error if ffmpeg cannot be started or the size is odd (H.264's
-  /// 4:2:0 needs even sizes).
-  VideoWriter(const std::string& path, int width, int height, double fps);
+  /// x264's preset of the door videos: see docs/benchmarks.md (Rendering) for what each costs.
+  static constexpr const char* kDefaultPreset = "medium";
+  /// Starts ffmpeg writing `path` (H.264, yuv420p, `fps` frames per second, x264 `preset`) from
+  /// width x height RGB frames. Throws s4c::Error if ffmpeg cannot be started, the size is odd
+  /// (H.264's 4:2:0 needs even sizes) or the preset is not one of x264's.
+  VideoWriter(const std::string& path, int width, int height, double fps, const std::string& preset = kDefaultPreset);
   ~VideoWriter();
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;

@@ -18,6 +18,12 @@
     <camera name="door" pos="0.0 -1.9 1.7" xyaxes="0.835 -0.550 0.000 0.212 0.322 0.923" fovy="50"/>
     <camera name="door_far_side" pos="2.3 -1.4 1.9" xyaxes="0.757 0.654 0 -0.436 0.505 0.745" fovy="50"/>
     <camera name="door_top" pos="1.25 -0.05 3.6" xyaxes="0 1 0 -1 0 0" fovy="40"/>
+    <!-- Key frames of single events (scenarios/door.yaml render.key_frames): the tool at the lever
+         handle from the follower's side, low and towards the latch edge, so the arm does not
+         hide the lever; the forearm in the doorway from beyond the latch jamb, where the
+         closing panel meets it (the door camera sees that behind the jamb). -->
+    <camera name="door_handle" pos="0.40 -1.40 1.00" xyaxes="0.902 -0.433 0.000 0.097 0.203 0.974" fovy="50"/>
+    <camera name="door_contact" pos="1.55 -1.25 1.05" xyaxes="0.954 0.301 0.000 -0.135 0.428 0.894" fovy="50"/>
     <body name="door_frame" pos="1.15 0 0">
       <!-- Posts on either side of the 0.85 m opening and a header; the jamb on the latch
            side holds the strike. -->

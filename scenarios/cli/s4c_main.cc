@@ -400,7 +400,11 @@ int Door(const std::string& file, const std::string& out, const DoorOverrides& s
   c.settings.bilateral.parameters_dir = parameters_dir;
   if (set.controllers) c.settings.controllers = SplitList(*set.controllers);
   if (set.duration) c.duration = *set.duration;
-  if (set.camera) c.render.camera = *set.camera;
+  if (set.camera) {  // one camera for the video and every key frame
+    c.render.camera = *set.camera;
+    c.render.also.clear();
+    c.render.key_frames = {};
+  }
   ValidateFlags(c.file, [&] { c.Validate(); },
                 {{&c.settings.controllers, "--controllers"}, {&c.duration, "--duration"}});
   Progress progress("door");
@@ -819,7 +823,7 @@ int main(int argc, char** argv) {
   door->add_option("--out", door_out, "results folder")->capture_default_str();
   door->add_option("--controllers", door_set.controllers, "comma-separated subset, e.g. 2c-GC,4c-DC (default: the file's)");
   door->add_option("--duration", door_set.duration, "run length [s] (default: the file's)");
-  door->add_option("--camera", door_set.camera, "camera of the scene to render from (default: the file's)");
+  door->add_option("--camera", door_set.camera, "the one camera of the video and every key frame (default: the file's render block)");
   door->add_flag("--no-render", door_no_render, "no key frames or videos");
 
   CLI::App* reproduce = app.add_subcommand(

@@ -18,5 +18,8 @@ target_link_libraries(bench_bilateral_cycle PRIVATE s4c::scenarios s4c_warnings)
 add_executable(bench_door bench_door.cc)
 target_link_libraries(bench_door PRIVATE s4c::scenarios benchmark::benchmark s4c_warnings)
 
+add_executable(bench_render bench_render.cc)
+target_link_libraries(bench_render PRIVATE s4c::scenarios s4c_warnings)
+
 add_executable(bench_udp_link bench_udp_link.cc)
 target_link_libraries(bench_udp_link PRIVATE s4c::hw s4c_warnings)

@@ -103,6 +103,9 @@ void DoorStudyConfig::Validate() const {
                        "expected an even size of 16 to " + std::to_string(max) + " px, found " + std::to_string(*v));
   if (!(render.fps > 0) || render.fps > 100)
     throw FieldError(&render.fps, "render.fps", "expected 0 < fps <= 100, found " + FormatNumber(render.fps));
+  if (render.shadow_size != 0 && (render.shadow_size < 64 || render.shadow_size > 8192))
+    throw FieldError(&render.shadow_size, "render.shadow_size",
+                     "expected 0 (the scene's) or 64 to 8192 px, found " + std::to_string(render.shadow_size));
   for (const auto& [event, cameras] : render.key_frames.Events())
     for (size_t i = 0; i < cameras->size(); ++i)
       for (size_t k = 0; k < i; ++k)

@@ -91,6 +91,10 @@ struct DoorRenderConfig {
   int width = 640, height = 480;
   double fps = 25.0;
   bool overlay = true;                ///< time, phase and controller written on each frame
+  /// The floor's mirror image: at the scene's 5 % reflectance barely visible, and a second
+  /// scene pass that costs about a quarter of a frame (docs/benchmarks.md, Rendering).
+  bool reflections = false;
+  int shadow_size = 1024;             ///< shadow map [px]; 0: the scene's (2048, no visible difference)
   /// The cameras of `event`'s key frames: its key_frames list, else camera and also.
   std::vector<std::string> CamerasOf(const std::string& event) const;
   template <class Archive>
@@ -102,6 +106,8 @@ struct DoorRenderConfig {
     a->Visit("height", &height);  // [px], even
     a->Visit("fps", &fps);        // of the video
     a->Visit("overlay", &overlay);
+    a->Visit("reflections", &reflections);
+    a->Visit("shadow_size", &shadow_size);  // [px], 0: the scene's
   }
 };
 

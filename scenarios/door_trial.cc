@@ -14,6 +14,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -218,6 +219,12 @@ class DoorHooks final : public LoopHooks {
     options.width = config_.render.width;
     options.height = config_.render.height;
     options.threaded = threaded;
+    options.passes.reflections = config_.render.reflections;
+    options.passes.shadow_size = config_.render.shadow_size;
+    // Room for a whole run's frames, so that the simulation never waits for the renderer; a run
+    // longer than that waits (the jobs are a few hundred bytes each: 4096 take about 2 MB).
+    const double frames = video ? config_.duration * config_.render.fps : 0.0;
+    options.queue = static_cast<int>(std::clamp(frames + 64.0, 64.0, 4096.0));
     renders_ = std::make_unique<sim::RenderWorker>(world_.model(), options);
     // Unknown cameras fail here, before the run, not at their first event.
     sim::CheckCamera(world_.model(), config_.render.camera);

@@ -16,7 +16,7 @@ class VideoWriter {
   /// Whether an `ffmpeg` executable is on the PATH.
   static bool Available();
   /// x264's preset of the door videos: see docs/benchmarks.md (Rendering) for what each costs.
-  static constexpr const char* kDefaultPreset = "medium";
+  static constexpr const char* kDefaultPreset = "veryfast";
   /// Starts ffmpeg writing `path` (H.264, yuv420p, `fps` frames per second, x264 `preset`) from
   /// width x height RGB frames. Throws s4c::Error if ffmpeg cannot be started, the size is odd
   /// (H.264's 4:2:0 needs even sizes) or the preset is not one of x264's.

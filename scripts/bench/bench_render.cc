@@ -64,12 +64,18 @@ int main(int argc, char** argv) {
       sim::Image image = renderer.Render(world.data(), "door", {"time\nphase", "1.00 s\ngrasp"});
       if (images.size() < static_cast<size_t>(frames) && c.passes.shadows && c.passes.reflections) images.push_back(std::move(image));
     }
+    // The last frame of each case, to see what a pass adds.
+    const std::string png = (std::filesystem::temp_directory_path() /
+                             ("s4c_bench_render_" + std::to_string(&c - cases.data()) + ".png")).string();
+    sim::WritePng(png, renderer.Render(world.data(), "door"));
     const sim::RenderTimes& t = renderer.times();
     const double n = t.frames - before.frames;
     const double scene = (t.scene - before.scene) / n * 1e3, draw = (t.draw - before.draw) / n * 1e3,
                  read = (t.read - before.read) / n * 1e3;
     std::printf("%-34s %9.2f %9.2f %9.2f %9.2f\n", c.name, scene, draw, read, scene + draw + read);
   }
+  std::printf("last frame of each case (rows above, from 0): %s\n",
+              (std::filesystem::temp_directory_path() / "s4c_bench_render_<row>.png").string().c_str());
   if (!sim::VideoWriter::Available()) {
     std::printf("ffmpeg not found: no encoding figures\n");
     return 0;

@@ -67,6 +67,7 @@ render:                  # cameras: door, door_far_side, door_top, door_handle, 
   overlay: true          # time, hand-plan phase and controller written on each frame
   reflections: false     # the floor's faint mirror image: a second scene pass, a quarter of a frame's time
   shadow_size: 1024      # px of the shadow map (0: the scene's 2048; no visible difference)
+  video_shadows: false   # shadows cost ~40 % of a video frame; the key frames keep them
 sweep:                   # s4c door-sweep: the operator grid and the force-feedback gains searched
   stiffness: [300.0, 650.0, 1000.0]  # N/m, the range of operator.stiffness above
   damping: [5.0, 27.5, 50.0]         # N s/m

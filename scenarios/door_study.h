@@ -95,6 +95,9 @@ struct DoorRenderConfig {
   /// scene pass that costs about a quarter of a frame (docs/benchmarks.md, Rendering).
   bool reflections = false;
   int shadow_size = 1024;             ///< shadow map [px]; 0: the scene's (2048, no visible difference)
+  /// Shadows in the video's frames: they take about 40 % of a frame; without them the arm looks
+  /// less grounded but its motion reads the same. Key frames always have them.
+  bool video_shadows = false;
   /// The cameras of `event`'s key frames: its key_frames list, else camera and also.
   std::vector<std::string> CamerasOf(const std::string& event) const;
   template <class Archive>
@@ -108,6 +111,7 @@ struct DoorRenderConfig {
     a->Visit("overlay", &overlay);
     a->Visit("reflections", &reflections);
     a->Visit("shadow_size", &shadow_size);  // [px], 0: the scene's
+    a->Visit("video_shadows", &video_shadows);
   }
 };
 

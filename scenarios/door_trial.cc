@@ -221,6 +221,8 @@ class DoorHooks final : public LoopHooks {
     options.threaded = threaded;
     options.passes.reflections = config_.render.reflections;
     options.passes.shadow_size = config_.render.shadow_size;
+    options.video_passes = options.passes;
+    options.video_passes.shadows = config_.render.video_shadows;
     // Room for a whole run's frames, so that the simulation never waits for the renderer; a run
     // longer than that waits (the jobs are a few hundred bytes each: 4096 take about 2 MB).
     const double frames = video ? config_.duration * config_.render.fps : 0.0;

@@ -82,9 +82,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
   mjv_defaultOption(&option_);
   mjr_defaultContext(&context_);
   mjv_makeScene(model_, &scene_, kMaxGeom);
-  scene_.flags[mjRND_SHADOW] = passes.shadows;
-  scene_.flags[mjRND_REFLECTION] = passes.reflections;
-  scene_.flags[mjRND_SKYBOX] = passes.skybox;
+  SetPasses(passes);
   std::unique_lock<std::mutex> lock(ContextMutex());
   // mjr_makeContext sizes the shadow map from the model; a copy carries another size in.
   mjModel* resized = nullptr;
@@ -119,6 +117,12 @@ void OffscreenRenderer::MakeCurrent() {
     OSMesaMakeCurrent(AsContext(osmesa_), buffer_.data(), GL_UNSIGNED_BYTE, width_, height_);
     mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   }
+}
+
+void OffscreenRenderer::SetPasses(const RenderPasses& passes) {
+  scene_.flags[mjRND_SHADOW] = passes.shadows;
+  scene_.flags[mjRND_REFLECTION] = passes.reflections;
+  scene_.flags[mjRND_SKYBOX] = passes.skybox;
 }
 
 void CheckCamera(const mjModel* model, const std::string& camera) {

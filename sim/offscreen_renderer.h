@@ -73,6 +73,10 @@ class OffscreenRenderer {
   /// has no camera of that name (the message lists the cameras it has). `data` is not modified.
   Image Render(const mjData* data, const std::string& camera, const TextOverlay& overlay = {});
 
+  /// Switches the shadow, reflection and skybox passes for the frames that follow (the shadow
+  /// map's size stays the constructor's).
+  void SetPasses(const RenderPasses& passes);
+
   /// Time spent so far, per stage.
   const RenderTimes& times() const { return times_; }
 

@@ -187,6 +187,7 @@ void RenderWorker::Execute(Job& job) {
   mj_camlight(model_, data_);
   mj_tendon(model_, data_);
   const double kinematics = Since(t0);
+  renderer_->SetPasses(job.file.empty() ? options_.video_passes : options_.passes);
   const Image image = renderer_->Render(data_, job.camera, job.overlay);
   t0 = std::chrono::steady_clock::now();
   if (!job.file.empty()) {

@@ -33,7 +33,8 @@ struct RenderWorkerOptions {
   int width = 640, height = 480;  ///< [px]
   int queue = 16;                 ///< frames that may wait for the worker (>= 1)
   bool threaded = true;           ///< false: render inside Submit, on the caller's thread
-  RenderPasses passes;            ///< MuJoCo's shadow, reflection and skybox passes
+  RenderPasses passes;            ///< MuJoCo's shadow, reflection and skybox passes of the stills
+  RenderPasses video_passes;      ///< those of the video's frames (shadow_size: `passes`')
 };
 
 /// What a RenderWorker did, for reports and measurements.

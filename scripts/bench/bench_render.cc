@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
                                 {"no reflections", {true, false, true}},
                                 {"no skybox", {true, true, false}},
                                 {"none of the three", {false, false, false}},
+                                {"no shadows, no reflections", {false, false, true}},
                                 {"shadow map 1024, no reflections", {true, false, true, 1024}},
                                 {"shadow map 512, no reflections", {true, false, true, 512}}};
   std::vector<sim::Image> images;

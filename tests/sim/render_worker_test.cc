@@ -36,6 +36,15 @@ fs::path Folder(const std::string& name) {
   return dir;
 }
 
+RenderWorkerOptions Options(int width, int height, int queue, bool threaded) {
+  RenderWorkerOptions o;
+  o.width = width;
+  o.height = height;
+  o.queue = queue;
+  o.threaded = threaded;
+  return o;
+}
+
 void Move(World& world, int steps) {
   for (int k = 0; k < steps; ++k) {
     for (int i = 0; i < world.arm_count(); ++i) world.arm(i).Hold();
@@ -49,7 +58,7 @@ TEST(RenderWorker, RendersWhatTheRendererDrawsFromTheLiveState) {
   World world(Scene());
   const fs::path dir = Folder("same");
   const TextOverlay overlay{"time\nphase", "1.00 s\ngrasp"};
-  RenderWorker worker(world.model(), {320, 240, 4, true, {}});
+  RenderWorker worker(world.model(), Options(320, 240, 4, true));
   OffscreenRenderer direct(world.model(), 320, 240);
   for (int k = 0; k < 3; ++k) {
     Move(world, 50);
@@ -76,7 +85,7 @@ TEST(RenderWorker, RendersItsOwnCopyOfTheModel) {
   World world(Scene());
   mj_forward(world.model(), world.data());
   const fs::path dir = Folder("copy");
-  RenderWorker worker(world.model(), {320, 240, 4, true, {}});
+  RenderWorker worker(world.model(), Options(320, 240, 4, true));
   OffscreenRenderer before(world.model(), 320, 240);
   WritePng((dir / "before.png").string(), before.Render(world.data(), "overview"));
   const int floor = mj_name2id(world.model(), mjOBJ_GEOM, "floor");
@@ -99,7 +108,7 @@ TEST(RenderWorker, AFullQueueWaitsAndLosesNothing) {
   const fs::path dir = Folder("queue");
   for (bool threaded : {true, false}) {
     World world(Scene());
-    RenderWorker worker(world.model(), {160, 120, 1, threaded, {}});
+    RenderWorker worker(world.model(), Options(160, 120, 1, threaded));
     for (int k = 0; k < 12; ++k) {
       Move(world, 20);
       worker.SubmitStill(world.data(), "overview", {"frame", std::to_string(k)},
@@ -122,7 +131,7 @@ TEST(RenderWorker, AFullQueueWaitsAndLosesNothing) {
 TEST(RenderWorker, ErrorsComeBackNamingTheFile) {
   World world(Scene());
   {
-    RenderWorker worker(world.model(), {160, 120, 4, true, {}});
+    RenderWorker worker(world.model(), Options(160, 120, 4, true));
     EXPECT_THAT(testing::ErrorMessage<Error>([&] { worker.SubmitStill(world.data(), "kitchen", {}, "/tmp/x.png"); }),
                 ::testing::AllOf(HasSubstr("kitchen"), HasSubstr("overview")));
     const std::string missing = "/nonexistent_s4c_folder/approach.png";
@@ -131,7 +140,7 @@ TEST(RenderWorker, ErrorsComeBackNamingTheFile) {
   }
   {
     // The worker's error surfaces at a later Submit too, and the frames after it are not written.
-    RenderWorker worker(world.model(), {160, 120, 1, true, {}});
+    RenderWorker worker(world.model(), Options(160, 120, 1, true));
     const fs::path dir = Folder("error");
     worker.SubmitStill(world.data(), "overview", {}, "/nonexistent_s4c_folder/first.png");
     std::string message;
@@ -153,7 +162,7 @@ TEST(RenderWorker, ErrorsComeBackNamingTheFile) {
     const char* old = std::getenv("PATH");
     const std::string saved = old ? old : "";
     setenv("PATH", "/nonexistent_s4c_bin", 1);
-    RenderWorker worker(world.model(), {160, 120, 4, true, {}});
+    RenderWorker worker(world.model(), Options(160, 120, 4, true));
     worker.OpenVideo(path, 25);
     setenv("PATH", saved.c_str(), 1);
     const std::string message = testing::ErrorMessage<Error>([&] {

@@ -23,14 +23,16 @@ namespace {
 }
 }  // namespace
 
-OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height)
+OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height, const RenderPasses&)
     : model_(model), width_(width), height_(height) {
   Refuse();
 }
 
 OffscreenRenderer::~OffscreenRenderer() = default;
 
-Image OffscreenRenderer::Render(const mjData*, const std::string&) { Refuse(); }
+Image OffscreenRenderer::Render(const mjData*, const std::string&, const TextOverlay&) { Refuse(); }
+
+void OffscreenRenderer::SetPasses(const RenderPasses&) { Refuse(); }
 
 void OffscreenRenderer::MakeCurrent() { Refuse(); }
 

@@ -1,8 +1,9 @@
 // Where the physics' time goes and how fast it runs, on the scenes every trial pays for:
 //  - bare: mj_step on the teleop scene, the arms held by constant gravity torques (no s4c code);
 //  - lockstep: the same scene through World::Step with both arms holding (JointHoldController);
-//  - free motion, hard contact, door: one trial each (4c-DC, magnitude 0, trial 0), as the
-//    evaluation and the door study run them (no rendering, no files).
+//  - free motion, hard contact, door: one trial each (4c-DC, trial 0; free motion at magnitude 0,
+//    hard contact with the 1 kg weight, magnitude 1, which brings the hand down on the scale: the
+//    0.5 kg one does not), as the evaluation and the door study run them (no rendering, no files).
 // Each case runs twice: once with MuJoCo's timers on, for the profile (mj_step's stages, per
 // physics substep), once with them off, for the real-time factor (simulated s per wall s).
 // Usage: bench_physics [--seconds S] [--case NAME]... [--no-filter] (default: every case, 10
@@ -89,10 +90,10 @@ double Lockstep() {
   return world.time();
 }
 
-double Trial(const char* file) {
+double Trial(const char* file, int magnitude) {
   ExperimentConfig e = LoadExperiment(ModelPath(file));
   e.scene = Scene(e.scene);
-  const TrialLog log = RunTrial(e, "4c-DC", 0, 0, "");
+  const TrialLog log = RunTrial(e, "4c-DC", magnitude, 0, "");
   return log.log.rows() ? log.log.Value(log.log.Index("t"), log.log.rows() - 1) : 0.0;
 }
 
@@ -213,8 +214,8 @@ int main(int argc, char** argv) {
   }
   const std::vector<Case> cases = {{"bare", Bare},
                                    {"lockstep", Lockstep},
-                                   {"free_motion", [] { return Trial("scenarios/free_motion.yaml"); }},
-                                   {"hard_contact", [] { return Trial("scenarios/hard_contact.yaml"); }},
+                                   {"free_motion", [] { return Trial("scenarios/free_motion.yaml", 0); }},
+                                   {"hard_contact", [] { return Trial("scenarios/hard_contact.yaml", 1); }},
                                    {"door", Door}};
   for (const Case& c : cases) {
     if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;

@@ -32,8 +32,9 @@ struct Arm {
 
 Arm Leader() {
   const auto file = s4c::LoadArmFile(s4c::scenarios::ModelPath("wam/leader.yaml"));
-  // KDL's chain must end at the haptic wrist to carry its mass (the tool plate is massless).
-  return {s4c::ParseUrdfFile(file.urdf_path), file.chain, "haptic_wrist"};
+  // KDL's chain must end at the outer link of link 4 to carry its mass (the tool plate, beside
+  // it, is massless).
+  return {s4c::ParseUrdfFile(file.urdf_path), file.chain, "wam_link4_outer"};
 }
 
 Arm Follower7() {

@@ -69,10 +69,13 @@ std::string Scene(const std::string& scene) { return g_scene_extra.empty() ? sce
 
 sim::SceneConfig Teleop() { return LoadScene(ModelPath(Scene("scenes/teleop.yaml"))); }
 
-// Returns the simulated seconds it ran.
-double Bare() {
+// Returns the simulated seconds it ran. `disable`: MuJoCo's mjDSBL_* flags to add (what the
+// step costs without its contact phase, or without the drives' dry friction as well: not the
+// plant, a floor for what any scene of these arms can cost).
+double Bare(int disable = 0) {
   sim::World world(Teleop());
-  const mjModel* m = world.model();
+  mjModel* m = world.mutable_model();
+  m->opt.disableflags |= disable;
   mjData* d = world.data();
   mj_forward(m, d);
   for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = d->qfrc_bias[i];
@@ -207,12 +210,15 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) {
       only.push_back(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--seconds S] [--case bare|lockstep|free_motion|hard_contact|door]... [--no-filter]\n"
+      std::fprintf(stderr, "usage: %s [--seconds S] [--case bare|bare_without_contacts|bare_without_contacts_and_dry_friction|lockstep|free_motion|hard_contact|door]... [--no-filter]\n"
                    "       %s --accuracy\n", argv[0], argv[0]);
       return 2;
     }
   }
-  const std::vector<Case> cases = {{"bare", Bare},
+  const std::vector<Case> cases = {{"bare", [] { return Bare(); }},
+                                   {"bare_without_contacts", [] { return Bare(mjDSBL_CONTACT); }},
+                                   {"bare_without_contacts_and_dry_friction",
+                                    [] { return Bare(mjDSBL_CONTACT | mjDSBL_FRICTIONLOSS); }},
                                    {"lockstep", Lockstep},
                                    {"free_motion", [] { return Trial("scenarios/free_motion.yaml", 0); }},
                                    {"hard_contact", [] { return Trial("scenarios/hard_contact.yaml", 1); }},

@@ -49,7 +49,7 @@ std::vector<int> ChainHinges(const mjModel* m, int body, bool* other_joint) {
   std::vector<int> chain;
   for (int b = body; b > 0; b = m->body_parentid[b]) {
     if (m->body_mocapid[b] >= 0) *other_joint = true;  // moved by the caller, anywhere
-    for (int j = m->body_jntadr[b] + m->body_jntnum[b] - 1; j >= m->body_jntadr[b] && m->body_jntnum[b] > 0; --j) {
+    for (int j = m->body_jntadr[b] + m->body_jntnum[b] - 1; j >= m->body_jntadr[b]; --j) {
       if (m->jnt_type[j] == mjJNT_HINGE) chain.push_back(j);
       else *other_joint = true;
     }
